@@ -1,0 +1,88 @@
+# ftforce — fault-tolerant force in human-robot cooperation.
+# One library (ftforce::ftforce), one CLI (ftforce), the test suite, the benchmarks.
+cmake_minimum_required(VERSION 3.25)
+project(ftforce VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Minimal force jump when a robot joint locks during human-robot cooperation")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FTFORCE_BUILD_TESTS "Build the test suite" ON)
+option(FTFORCE_BUILD_BENCH "Build the benchmarks (ftforce_bench)" ON)
+option(FTFORCE_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(FTFORCE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FTFORCE_EIGEN_NO_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC so the solve path can assert it never allocates" OFF)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+if(FTFORCE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(FTFORCE_WARNINGS -Wall -Wextra -Wpedantic)
+
+# --- the library -----------------------------------------------------------------------
+add_library(ftforce
+  src/chain.cpp
+  src/robots.cpp
+  src/kinematics.cpp
+)
+add_library(ftforce::ftforce ALIAS ftforce)
+target_include_directories(ftforce PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ftforce PUBLIC Eigen3::Eigen)
+target_compile_features(ftforce PUBLIC cxx_std_20)
+target_compile_options(ftforce PRIVATE ${FTFORCE_WARNINGS})
+if(FTFORCE_EIGEN_NO_MALLOC)
+  target_compile_definitions(ftforce PUBLIC EIGEN_RUNTIME_NO_MALLOC FTFORCE_EIGEN_NO_MALLOC)
+endif()
+
+# --- the command-line tool ---------------------------------------------------------------
+add_executable(ftforce_cli
+  apps/ftforce/main.cpp
+)
+set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
+target_link_libraries(ftforce_cli PRIVATE ftforce CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(ftforce_cli PRIVATE ${FTFORCE_WARNINGS})
+
+# --- install and package config (find_package(ftforce)) ------------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS ftforce EXPORT ftforceTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS ftforce_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ftforce DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT ftforceTargets NAMESPACE ftforce:: FILE ftforceTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftforce)
+configure_package_config_file(cmake/ftforceConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ftforceConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftforce)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ftforceConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ftforceConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/ftforceConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftforce)
+
+# --- tests and benchmarks --------------------------------------------------------------------
+if(FTFORCE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FTFORCE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

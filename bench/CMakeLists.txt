@@ -1,0 +1,11 @@
+# Benchmarks (Google Benchmark): ftforce's solve path against the baseline a user would
+# write from the paper (KDL + Eigen::MatrixXd + JacobiSVD). See BENCHMARKS.md.
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl REQUIRED)
+file(GLOB FTFORCE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(FTFORCE_BENCH_SOURCES)
+  add_executable(ftforce_bench ${FTFORCE_BENCH_SOURCES})
+  target_include_directories(ftforce_bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(ftforce_bench PRIVATE ftforce ${orocos_kdl_LIBRARIES} benchmark::benchmark)
+  target_compile_options(ftforce_bench PRIVATE ${FTFORCE_WARNINGS})
+endif()

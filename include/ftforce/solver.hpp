@@ -1,0 +1,189 @@
+// ftforce/solver.hpp — the real-time entry point: a Solver built once per robot and force
+// task, whose solve() maps a locked-joint fault into the healthy joints' torques and the
+// human's force.
+// Room: allocation layer. Construction may allocate and throw; set_state() and solve() are
+// noexcept, never allocate, and report problems through Status.
+#pragma once
+
+#include "ftforce/bvls.hpp"
+#include "ftforce/chain.hpp"
+#include "ftforce/fault.hpp"
+#include "ftforce/kinematics.hpp"
+#include "ftforce/task.hpp"
+
+#include <Eigen/SVD>
+
+#include <cstdint>
+#include <optional>
+
+namespace ftforce {
+
+/// How the lost contribution of the locked joints is shared.
+enum class Strategy {
+  RobotFirst,  ///< paper's Strategy I (Eqs. 33-37): healthy joints by least squares, human takes the rest
+  HumanFirst,  ///< paper's Strategy II (Eqs. 38-42): human within the limit, healthy joints the rest
+  Optimal,     ///< Eq. (32) solved jointly under the human's and the motors' limits
+};
+const char* to_string(Strategy strategy) noexcept;
+std::optional<Strategy> strategy_from_string(const char* name) noexcept;
+
+/// For Strategy::Optimal: who gives way first among equally small final jumps.
+enum class Prefer {
+  Robot,  ///< least human change (the intent of Strategy I)
+  Human,  ///< least torque change (the intent of Strategy II)
+};
+const char* to_string(Prefer prefer) noexcept;
+
+/// Outcome of set_state / solve. 0 ok, > 0 a usable but imperfect answer, < 0 no answer.
+enum class Status : int {
+  Ok = 0,                 ///< the final force jump is zero (within tolerance)
+  Degraded = 1,           ///< a force jump remains: the limits or the rank prevent full recovery
+  IterationLimit = 2,     ///< optimal solver stopped at its iteration cap; the answer is feasible
+  InvalidInput = -1,      ///< sizes, NaN/inf, limits min > max, a locked joint outside the task
+  InfeasibleBeforeFault = -2,  ///< the pre-fault human force or motor torque already breaks its limits
+  NoState = -3,           ///< solve() called before a successful set_state()
+};
+const char* to_string(Status status) noexcept;
+
+/// The cooperation just before the fault. Sizes: q has dof entries; torque nt (the task's
+/// joints, in task order); every force vector m (the task's components, in task order).
+struct Cooperation {
+  JointVector q;                 ///< joint positions, rad or m, all joints of the chain
+  /// Torques of the task joints (N m). Used when manipulator_force is empty.
+  TaskJointVector torque;
+  /// The manipulator's force on the task components (N, N m); when given, the torques are
+  /// torque = J_task^T manipulator_force, as the paper's tables compute them.
+  TaskVector manipulator_force;
+  TaskVector human_force;        ///< the human's force on the task components
+  TaskVector human_min;          ///< lower bound on the human's total force, per component
+  TaskVector human_max;          ///< upper bound on the human's total force, per component
+};
+
+/// Settings fixed for the Solver's life.
+struct SolverOptions {
+  /// Bounds on the motor torque of each task joint (nt, task order); empty = take the
+  /// robot model's limits (infinite where it has none). Only Strategy::Optimal obeys them;
+  /// the paper's strategies report violations.
+  TaskJointVector torque_min;
+  TaskJointVector torque_max;
+  /// Ignore every torque limit (the scenario's `torque_limit: none`).
+  bool no_torque_limits = false;
+  /// Bound the motor torque G(q) + tau + U (true) or tau + U (false). Needs inertials;
+  /// ignored (false) for a model without them.
+  bool gravity = true;
+  Prefer prefer = Prefer::Robot;
+  /// A final jump with norm <= jump_tolerance * (1 + |F| + |dF0|) counts as zero.
+  double jump_tolerance = 1e-9;
+  /// Iteration cap of each bounded least-squares stage; <= 0 chooses a default.
+  int max_iterations = 0;
+};
+
+/// Everything solve() reports. Sizes: vectors over task joints have nt entries (task order),
+/// vectors over components m entries. Jumps are dF = F~ - F (after minus before).
+struct Result {
+  Status status = Status::NoState;
+  Strategy strategy = Strategy::RobotFirst;
+  FaultSet faults;
+  int rank_after = 0;                 ///< rank of Pk, the reduced pseudo-inverse
+  TaskVector jump_at_fault;           ///< dF0 = -P_k tau_k, before any compensation
+  TaskJointVector torque;             ///< tau + U after compensation (locked joints: tau, unchanged)
+  TaskJointVector torque_change;      ///< U (zero for locked joints)
+  std::uint32_t locked = 0;           ///< bit i: task joint i (task order) is locked
+  TaskVector manipulator_force;       ///< Pk (tau + U)
+  TaskVector human_force;             ///< hF + dh, the human's total force afterwards
+  TaskVector human_change;            ///< dh
+  TaskVector final_jump;              ///< dF after compensation
+  double final_jump_norm = 0.0;
+  std::uint32_t human_saturated = 0;  ///< bit i: component i of the human force is at a limit and wanted more
+  std::uint32_t human_active = 0;     ///< (optimal) bit i: human component i at a bound
+  std::uint32_t torque_active = 0;    ///< (optimal) bit i: task joint i at a torque bound
+  std::uint32_t torque_violation = 0; ///< bit i: task joint i's motor torque leaves its limits
+  bool motor_torque_bounded = false;  ///< limits applied to G + tau + U (true) or tau + U
+  int iterations = 0;                 ///< (optimal) active-set iterations, all stages
+};
+
+/// Solves fault compensation for one robot and one force task. Holds a copy of the chain
+/// (no dangling reference to a temporary) and all buffers; reuse one Solver per control
+/// loop. Not thread-safe: one Solver per thread.
+class Solver {
+ public:
+  /// Validates the task and options against the chain; throws std::invalid_argument.
+  Solver(Chain chain, const ForceTask& task, const SolverOptions& options = {});
+
+  /// Computes kinematics, torques and P = pinv(J_task^T) for this state. noexcept, no heap.
+  Status set_state(const Cooperation& in) noexcept;
+  /// Compensates `faults` (0-based chain joints, all in the task) by `strategy` from the
+  /// last state. noexcept, no heap.
+  Status solve(const FaultSet& faults, Strategy strategy, Result& out) noexcept;
+  /// set_state then solve.
+  Status solve(const Cooperation& in, const FaultSet& faults, Strategy strategy, Result& out) noexcept;
+
+  [[nodiscard]] const Chain& chain() const noexcept { return chain_; }
+  [[nodiscard]] const ForceTask& task() const noexcept { return task_; }
+  [[nodiscard]] const SolverOptions& options() const noexcept { return options_; }
+  [[nodiscard]] int task_size() const noexcept { return m_; }
+  [[nodiscard]] int task_joint_count() const noexcept { return nt_; }
+
+  // State of the last successful set_state (valid while has_state()).
+  [[nodiscard]] bool has_state() const noexcept { return has_state_; }
+  [[nodiscard]] const Kinematics& kinematics() const noexcept { return fk_; }
+  [[nodiscard]] const Jacobian& jacobian() const noexcept { return jacobian_; }   ///< 6 x n, task frame
+  [[nodiscard]] const TaskMatrix& task_pinv() const noexcept { return p_; }       ///< P, m x nt
+  [[nodiscard]] int rank() const noexcept { return rank_; }                       ///< rank of P
+  [[nodiscard]] const TaskJointVector& torque() const noexcept { return tau_; }   ///< tau (nt)
+  [[nodiscard]] const TaskVector& manipulator_force() const noexcept { return manipulator_force_; }  ///< P tau
+  [[nodiscard]] const TaskVector& human_force() const noexcept { return human_force_; }
+  [[nodiscard]] const TaskVector& task_force() const noexcept { return task_force_; }  ///< F = P tau + hF
+  /// G(q) on the task joints when the bound is on the motor torque, else zero (nt).
+  [[nodiscard]] const TaskJointVector& gravity_torque() const noexcept { return gravity_; }
+  [[nodiscard]] bool motor_torque_bounded() const noexcept { return motor_bounded_; }
+  [[nodiscard]] const TaskJointVector& torque_min() const noexcept { return torque_min_; }
+  [[nodiscard]] const TaskJointVector& torque_max() const noexcept { return torque_max_; }
+
+ private:
+  using TaskSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTask, kMaxTask>;
+  using HealthyPinv = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxTask>;
+
+  // Pseudo-inverse of the healthy columns of P, with the rank; fills pk_, pk_pinv_.
+  int reduce(std::uint32_t locked_task_mask) noexcept;
+  void paper_strategy(Strategy strategy, Result& out) noexcept;
+  void optimal_strategy(Result& out) noexcept;
+  void finish(Result& out) noexcept;
+
+  Chain chain_;
+  ForceTask task_;
+  SolverOptions options_;
+  int n_ = 0, m_ = 0, nt_ = 0;
+  std::array<int, kMaxTask> rows_{};       // wrench row of each task component
+  std::array<int, kMaxDof> columns_{};     // chain joint of each task joint
+  TaskJointVector torque_min_, torque_max_;
+  bool motor_bounded_ = false;
+  bool has_state_ = false;
+
+  // State.
+  Kinematics fk_;
+  Jacobian jacobian_;
+  TaskMatrix j_task_t_;        // nt x m would be J^T; we keep J_task (m x nt) here
+  Eigen::JacobiSVD<TaskMatrix> svd_;
+  TaskMatrix p_;
+  int rank_ = 0;
+  TaskJointVector tau_;
+  TaskJointVector gravity_;
+  TaskVector manipulator_force_, human_force_, human_min_, human_max_, task_force_;
+
+  // Per-fault workspace.
+  std::array<int, kMaxDof> healthy_{};     // task-joint index of each healthy column
+  int h_ = 0;
+  TaskMatrix pk_;                          // m x h, the healthy columns of P
+  Eigen::JacobiSVD<TaskMatrix> svd_k_;
+  HealthyPinv pk_pinv_;                    // h x m
+  TaskVector jump0_;
+  bvls::Problem problem_;
+  bvls::Workspace bvls_ws_;
+  bvls::Result bvls_result_;
+  std::array<bvls::Bound, bvls::kMaxVariables> warm_{};
+  std::uint32_t warm_mask_ = 0;            // fault set the warm start belongs to
+  bool warm_valid_ = false;
+};
+
+}  // namespace ftforce
