@@ -139,6 +139,9 @@ class Solver {
   [[nodiscard]] bool motor_torque_bounded() const noexcept { return motor_bounded_; }
   [[nodiscard]] const TaskJointVector& torque_min() const noexcept { return torque_min_; }
   [[nodiscard]] const TaskJointVector& torque_max() const noexcept { return torque_max_; }
+  /// Bit i: task joint i's motor torque breaks its limit before the fault (optimal then
+  /// answers InfeasibleBeforeFault).
+  [[nodiscard]] std::uint32_t prefault_torque_violation() const noexcept { return prefault_torque_violation_; }
 
  private:
   using TaskSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTask, kMaxTask>;
@@ -167,6 +170,7 @@ class Solver {
   Eigen::JacobiSVD<TaskMatrix> svd_;
   TaskMatrix p_;
   int rank_ = 0;
+  double p_scale_ = 0.0;       // largest singular value of P
   TaskJointVector tau_;
   TaskJointVector gravity_;
   TaskVector manipulator_force_, human_force_, human_min_, human_max_, task_force_;
@@ -182,8 +186,10 @@ class Solver {
   bvls::Workspace bvls_ws_;
   bvls::Result bvls_result_;
   std::array<bvls::Bound, bvls::kMaxVariables> warm_{};
-  std::uint32_t warm_mask_ = 0;            // fault set the warm start belongs to
+  bvls::Vector x_stage_;                   // start point of each lexicographic stage
+  std::uint32_t warm_mask_ = 0;            // fault set (task-joint mask) the warm start belongs to
   bool warm_valid_ = false;
+  std::uint32_t prefault_torque_violation_ = 0;  // task joints whose G + tau breaks a limit
 };
 
 }  // namespace ftforce

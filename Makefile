@@ -1,0 +1,58 @@
+# The two commands of the README, over CMake:
+#   make run   installs what is missing, builds, and runs the main job (the paper's case studies)
+#   make test  installs what is missing, builds, and runs the whole suite (also under ASan+UBSan,
+#              and the fuzz targets over their corpus)
+BUILD      ?= build
+BUILD_SAN  ?= build-sanitize
+BUILD_FUZZ ?= build-fuzz
+JOBS       ?= $(shell nproc)
+# Debian packages the build needs, by name (see README "Dependencies").
+DEPS := cmake make g++ clang libclang-rt-14-dev libeigen3-dev liburdfdom-dev libyaml-cpp-dev \
+        nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all deps build run test test-fast test-sanitize test-fuzz bench clean
+
+all: build
+
+# Idempotent: asks dpkg which packages are missing and installs only those.
+deps:
+	@missing=$$(for p in $(DEPS); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed$$' || echo $$p; \
+	done); \
+	if [ -n "$$missing" ]; then \
+	  echo "ftforce: installing missing Debian packages:" $$missing; \
+	  $(SUDO) apt-get update && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends $$missing; \
+	fi
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	./$(BUILD)/ftforce paper
+
+test-fast: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The suite again under AddressSanitizer + UndefinedBehaviorSanitizer (fewer random cases:
+# the property tests read FTFORCE_CASES_SCALE).
+test-sanitize: deps
+	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTFORCE_SANITIZE=ON -DFTFORCE_BUILD_BENCH=OFF
+	cmake --build $(BUILD_SAN) -j $(JOBS)
+	cd $(BUILD_SAN) && FTFORCE_CASES_SCALE=0.1 ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer targets (clang), run over their seed corpus only: seconds, not minutes.
+test-fuzz: deps
+	CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTFORCE_BUILD_FUZZ=ON \
+	  -DFTFORCE_BUILD_TESTS=OFF -DFTFORCE_BUILD_BENCH=OFF
+	cmake --build $(BUILD_FUZZ) -j $(JOBS)
+	cmake --build $(BUILD_FUZZ) --target fuzz-smoke
+
+test: test-fast test-sanitize test-fuzz
+
+bench: build
+	./$(BUILD)/bench/ftforce_bench --benchmark_repetitions=5
+
+clean:
+	rm -rf $(BUILD) $(BUILD_SAN) $(BUILD_FUZZ)
