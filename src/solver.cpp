@@ -321,8 +321,15 @@ void Solver::optimal_strategy(Result& out) noexcept {
   }
   const int nv = h_ + m_;
   bvls::Problem& pb = problem_;
+  // Variables are scaled to unit columns, x = scale .* y: P's columns can be 1e5 times the
+  // human's unit columns, and unscaled multipliers would then be judged on the wrong scale.
+  scale_.setOnes(nv);
+  for (int k = 0; k < h_; ++k) {
+    const double norm = pk_.col(k).norm();
+    if (norm > 0.0) scale_[k] = 1.0 / norm;
+  }
   pb.C.setZero(m_, nv);
-  pb.C.leftCols(h_) = pk_;
+  for (int k = 0; k < h_; ++k) pb.C.col(k) = pk_.col(k) * scale_[k];
   pb.C.rightCols(m_).setIdentity();
   pb.d = -jump0_;
   pb.E.resize(0, nv);
@@ -332,8 +339,8 @@ void Solver::optimal_strategy(Result& out) noexcept {
   for (int k = 0; k < h_; ++k) {
     const int c = healthy_[static_cast<std::size_t>(k)];
     const double motor = gravity_[c] + tau_[c];  // pre-fault, within limits (checked in set_state)
-    pb.lo[k] = std::min(torque_min_[c] - motor, 0.0);
-    pb.hi[k] = std::max(torque_max_[c] - motor, 0.0);
+    pb.lo[k] = std::min(torque_min_[c] - motor, 0.0) / scale_[k];
+    pb.hi[k] = std::max(torque_max_[c] - motor, 0.0) / scale_[k];
   }
   for (int i = 0; i < m_; ++i) {
     pb.lo[h_ + i] = std::min(human_min_[i] - human_force_[i], 0.0);
@@ -352,9 +359,21 @@ void Solver::optimal_strategy(Result& out) noexcept {
   warm_mask_ = out.locked;
   warm_valid_ = true;
 
-  // Stage 2 and 3: the stage-1 optimum A x = A x1 becomes an equality constraint.
+  // Stage 2 and 3: the stage-1 optimum A y = A y1 becomes an equality constraint.
   pb.E = pb.C;
   pb.f.noalias() = pb.C * bvls_result_.x;
+  // A variable held at a bound with a nonzero multiplier sits at that bound in every
+  // minimiser (the gradient A^T dF is the same for all of them), so it is fixed there:
+  // exact, and it keeps later stages from drifting along near-null directions of A.
+  // Rounding in the residual is about eps (|d| + |A| |y|); the columns of A are unit.
+  const double multiplier_tol = 1e-9 * (1.0 + pb.d.norm() + pb.C.norm() * bvls_result_.x.norm());
+  for (int j = 0; j < nv; ++j) {
+    const bvls::Bound held = bvls_result_.active[static_cast<std::size_t>(j)];
+    if ((held == bvls::Bound::Lower || held == bvls::Bound::Upper) &&
+        std::abs(bvls_result_.multipliers[j]) > multiplier_tol) {
+      pb.lo[j] = pb.hi[j] = bvls_result_.x[j];
+    }
+  }
   // Who gives way first: prefer robot = least human change, prefer human = least torque change.
   const bool human_first_stage = options_.prefer == Prefer::Robot;
   for (int stage = 0; stage < 2; ++stage) {
@@ -369,8 +388,9 @@ void Solver::optimal_strategy(Result& out) noexcept {
       const int fixed_size = minimise_human ? h_ : m_;
       for (int j = fixed_begin; j < fixed_begin + fixed_size; ++j) pb.lo[j] = pb.hi[j] = x_stage_[j];
     }
+    // The objective is the unscaled change: ||scale .* y|| over the block.
     pb.C.setZero(size, nv);
-    pb.C.middleCols(begin, size).setIdentity();
+    for (int j = 0; j < size; ++j) pb.C(j, begin + j) = scale_[begin + j];
     pb.d.setZero(size);
     s = bvls::solve(pb, x_stage_, bvls_result_.active.data(), bvls_ws_, bvls_result_, cap);
     iterations += bvls_result_.iterations;
@@ -381,6 +401,7 @@ void Solver::optimal_strategy(Result& out) noexcept {
       break;
     }
   }
+  bvls_result_.x.array() *= scale_.array();  // back to x = [U; dh]
   const bvls::Vector& x = bvls_result_.x;
   out.iterations = iterations;
   out.torque_change.setZero(nt_);

@@ -187,6 +187,7 @@ class Solver {
   bvls::Result bvls_result_;
   std::array<bvls::Bound, bvls::kMaxVariables> warm_{};
   bvls::Vector x_stage_;                   // start point of each lexicographic stage
+  bvls::Vector scale_;                     // column scaling of the variables, x = scale .* y
   std::uint32_t warm_mask_ = 0;            // fault set (task-joint mask) the warm start belongs to
   bool warm_valid_ = false;
   std::uint32_t prefault_torque_violation_ = 0;  // task joints whose G + tau breaks a limit
