@@ -1,0 +1,740 @@
+// ftforce/bvls.hpp -- bounded, equality-constrained linear least squares.
+//
+// This module solves every stage of ftforce's lexicographic force-jump
+// minimisation.  Each stage is
+//
+//     minimise   1/2 || C x - d ||^2
+//     subject to E x = f                (me >= 0 rows, may be empty)
+//                lo <= x <= hi          (lo == hi fixes a variable, +-inf allowed)
+//
+// with at most kMaxVariables variables, kMaxRows objective rows and
+// kMaxEqualities equality rows.  C^T C may be singular; the solver then returns
+// one minimiser (the residual C x - d and the objective are unique, x is not).
+//
+// Method: primal active-set method on the bound constraints (the family of
+// Stark & Parker's BVLS and Nocedal & Wright, Alg. 16.3), started from a
+// feasible point supplied by the caller, optionally warm-started with a
+// working set.  The equality rows are always active and handled through an
+// orthonormal nullspace basis of E restricted to the free variables; each
+// subproblem is a rank-revealing minimum-norm least-squares solve.
+//
+// Real-time contract: solve() and solve_box() are noexcept, never throw and
+// never touch the heap.  All storage lives in fixed-maximum-size Eigen objects
+// inside Problem / Workspace / Result, which the caller owns and reuses.
+// Resizing those objects within their maximum sizes does not allocate.
+//
+// Dependencies: Eigen (Core, QR) and the C++ standard library only.  This
+// header touches no global state.  The algorithm is implemented in templates in
+// namespace detail below (instantiated by src/bvls.cpp for solve / solve_box, and
+// by the tests with a private tag so that Eigen's runtime malloc guard covers
+// the solver code compiled in the test translation unit).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace ftforce::bvls {
+
+// ---------------------------------------------------------------- limits ----
+inline constexpr int kMaxVariables = 16;   ///< n, number of unknowns
+inline constexpr int kMaxRows = 16;        ///< m, rows of C (and entries of d)
+inline constexpr int kMaxEqualities = 8;   ///< me, rows of E (and entries of f)
+
+// ------------------------------------------------------------ tolerances ----
+// All tolerances are relative, so that scaling C, d (and hence x) by constants
+// does not change the decisions.  Scales used below (recomputed at the current
+// iterate x where it matters):
+//   c_norm  = ||C||_F,  d_norm = ||d||_2,
+//   x_scale = max(||x||_inf, d_norm / c_norm)                (0/0 treated as 0)
+//   g_scale = c_norm * (c_norm * ||x||_2 + d_norm)   bounds ||C^T (C x - d)||_2
+// The equality rows are internally normalised to unit 2-norm (this changes
+// neither the feasible set nor E^T lambda), so their tolerances are absolute.
+
+/// Start point feasibility: bounds may be violated by kFeasibilityTol*x_scale,
+/// row i of E x = f by kFeasibilityTol*(||E_i||_1 ||x0||_inf + |f_i|).  Beyond
+/// that solve() returns Status::InfeasibleStart.  Within it, x0 is clipped
+/// into the box (which perturbs E x = f by at most the same order).
+inline constexpr double kFeasibilityTol = 1e-9;
+/// Rank decisions: a pivot of the column-pivoted QR of (C_F Z) counts as
+/// nonzero iff |R_kk| > kRankTol * c_norm; of the QR of E_F^T (unit rows) iff
+/// |R_kk| > kRankTol.  Directions with smaller gain are treated as exactly
+/// singular, which changes the objective by O(kRankTol^2) relatively.
+inline constexpr double kRankTol = 1e-11;
+/// A step p is treated as zero iff ||p||_inf <= kStepTol * x_scale.
+inline constexpr double kStepTol = 1e-12;
+/// The ratio test ignores step components |p_i| <= kDirectionTol*||p||_inf,
+/// so rounding noise cannot block a step; the free variables are clipped into
+/// the box afterwards (moving them by at most that relative amount).
+inline constexpr double kDirectionTol = 1e-12;
+/// A bound multiplier has the wrong sign iff it exceeds kMultiplierTol*g_scale
+/// in the wrong direction.
+inline constexpr double kMultiplierTol = 1e-11;
+/// After this many consecutive iterations that change the working set without
+/// moving x, ties are broken by smallest index (Bland) until x moves again.
+inline constexpr int kBlandAfter = 3;
+
+/// Default iteration cap used when max_iterations < 0.
+inline constexpr int default_max_iterations(int n, int me) noexcept { return 10 * (n + me) + 20; }
+
+// ----------------------------------------------------------------- types ----
+/// m x n objective matrix, m <= kMaxRows, n <= kMaxVariables.
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxVariables>;
+/// me x n equality matrix, me <= kMaxEqualities.
+using EqMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEqualities, kMaxVariables>;
+/// n-vector over the variables.
+using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVariables, 1>;
+/// m-vector over the objective rows.
+using RowVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
+/// me-vector over the equality rows.
+using EqVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEqualities, 1>;
+/// n x n (square over the variables), used internally.
+using SquareMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVariables, kMaxVariables>;
+/// n x me (E transposed), used internally.
+using EqTransposeMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVariables, kMaxEqualities>;
+
+/// Role of one variable in the working set.
+enum class Bound : std::int8_t {
+  Free = 0,   ///< not held at a bound (may still sit on one)
+  Lower = 1,  ///< held at lo
+  Upper = 2,  ///< held at hi
+  Fixed = 3,  ///< lo == hi; always held, multiplier unrestricted in sign
+};
+
+enum class Status : int {
+  Optimal = 0,          ///< KKT conditions hold to the tolerances above
+  IterationLimit = 1,   ///< cap reached; x is feasible, objective <= start objective
+  InvalidInput = -1,    ///< inconsistent sizes, NaN/inf data, lo > hi, bad bound values
+  InfeasibleStart = -2, ///< x0 violates bounds or E x0 = f beyond kFeasibilityTol
+};
+
+/// Static, human-readable name of a status.
+inline constexpr const char* to_string(Status s) noexcept {
+  switch (s) {
+    case Status::Optimal: return "Optimal";
+    case Status::IterationLimit: return "IterationLimit";
+    case Status::InvalidInput: return "InvalidInput";
+    case Status::InfeasibleStart: return "InfeasibleStart";
+  }
+  return "Unknown";
+}
+
+/// Static, human-readable name of a bound role.
+inline constexpr const char* to_string(Bound b) noexcept {
+  switch (b) {
+    case Bound::Free: return "Free";
+    case Bound::Lower: return "Lower";
+    case Bound::Upper: return "Upper";
+    case Bound::Fixed: return "Fixed";
+  }
+  return "Unknown";
+}
+
+/// One problem instance.  Plain data; fill with resize() + assignments (no
+/// allocation).  n is C.cols().
+struct Problem {
+  Matrix C;     ///< m x n objective matrix (m may be 0)
+  RowVector d;  ///< m     objective target
+  EqMatrix E;   ///< me x n equality matrix; me == 0 means no equalities (then E.cols() is ignored)
+  EqVector f;   ///< me    equality right-hand side
+  Vector lo;    ///< n     lower bounds, may be -inf, never +inf or NaN
+  Vector hi;    ///< n     upper bounds, may be +inf, never -inf or NaN; lo <= hi
+};
+
+/// Output of one solve.  For InvalidInput only status/iterations are
+/// meaningful (x is a copy of x0 when sizes allow); for InfeasibleStart also
+/// bound_violation / equality_residual (of x0).
+struct Result {
+  Status status = Status::InvalidInput;
+  int iterations = 0;            ///< working-set iterations performed (each adds, drops, or certifies)
+  int degenerate_iterations = 0; ///< of those, zero-length steps (a bound added without moving x)
+  int bland_iterations = 0;      ///< of those, run under the smallest-index anti-cycling rule
+  Vector x;                      ///< n    final iterate (feasible for Optimal / IterationLimit)
+  std::array<Bound, kMaxVariables> active{};  ///< [0, n) final working set, usable as the next warm start
+  double objective = 0.0;        ///< 1/2 ||C x - d||^2
+  RowVector residual;            ///< m    C x - d
+  Vector multipliers;            ///< n    bound multipliers mu (0 for Free); g = E^T lambda + mu
+  EqVector lambda;               ///< me   equality multipliers (for the caller's E, f)
+  double stationarity = 0.0;     ///< max |g_j - (E^T lambda)_j| over free variables, g = C^T (C x - d)
+  double sign_violation = 0.0;   ///< max wrong-sign multiplier over Lower/Upper (0 when KKT sign holds;
+                                 ///< may exceed the tolerance only for a bound that rounding made
+                                 ///< re-block right after its release -- check it when in doubt)
+  double bound_violation = 0.0;  ///< max(lo - x, x - hi, 0) over all variables
+  double equality_residual = 0.0;///< ||E x - f||_inf (0 when me == 0)
+};
+
+/// Scratch storage for solve().  Construct once (e.g. as a member of the
+/// caller), reuse for every solve; never shrinks or grows on the heap.  The
+/// members are implementation details; their documented dimensions refer to
+/// the current iteration (nf free variables, nz = nf - rank(E_F)).
+struct Workspace {
+  EqMatrix es;            ///< me x n  E with rows normalised to unit 2-norm
+  EqVector fs;            ///< me      f scaled like es
+  EqVector row_scale;     ///< me      1/||E_i|| (1 for zero rows)
+  Vector x;               ///< n       current iterate
+  Vector x_start;         ///< n       start point built by solve_box
+  Vector p;               ///< n       step (zero on bound variables)
+  Vector g;               ///< n       gradient C^T (C x - d)
+  Vector etl;             ///< n       E^T lambda
+  Vector mu;              ///< n       g - E^T lambda
+  RowVector r;            ///< m       residual C x - d
+  RowVector rhs;          ///< m       right-hand side of the reduced LS
+  Matrix cf;              ///< m x nf  C restricted to free columns
+  EqTransposeMatrix eft;  ///< nf x me E_F^T (scaled rows)
+  SquareMatrix q;         ///< nf x nf orthogonal factor of eft; trailing nz columns span null(E_F)
+  Matrix a;               ///< m x nz  C_F Z, the reduced least-squares matrix
+  SquareMatrix mt;        ///< nz x r  [R11 R12]^T of the QR of a, for the minimum-norm solve
+  Vector y;               ///< nz      reduced step
+  Vector w;               ///< max(nz, me) permuted solution / scratch
+  Vector z;               ///< r       triangular-solve scratch
+  Vector vf;              ///< nf      step / gradient on the free variables
+  EqVector lam;           ///< me      multipliers of the scaled rows
+  Eigen::ColPivHouseholderQR<EqTransposeMatrix> eq_qr;  ///< QR of eft (E_F^T P = Q R)
+  Eigen::ColPivHouseholderQR<Matrix> ls_qr;             ///< QR of a   (a P = Q R)
+  Eigen::HouseholderQR<SquareMatrix> mn_qr;             ///< QR of mt  (minimum-norm completion)
+  std::array<int, kMaxVariables> free_idx{};            ///< [0, nf) indices of the free variables
+  std::array<Bound, kMaxVariables> state{};             ///< [0, n) working set
+  std::array<bool, kMaxVariables> no_release{};         ///< [0, n) bounds not to release until x moves
+};
+
+/// Solves the problem from the feasible start x0 (n-vector, E x0 = f and
+/// lo <= x0 <= hi up to kFeasibilityTol).
+///
+/// warm_active: nullptr, or n entries giving the initial working set.  An
+///   entry Lower/Upper is honoured only when that bound is finite and x0 lies
+///   on it (within the feasibility tolerance; x0 is then snapped onto it);
+///   otherwise, and for Free or unknown values, the variable starts free.
+///   Without a warm start every variable that x0 places on a bound starts
+///   held there.  Fixed variables (lo == hi) are always held.
+///   Bounds that would make the working set linearly dependent with the
+///   equality rows are released before the first iteration.
+/// max_iterations: < 0 selects default_max_iterations(n, me).
+/// Returns result.status.  noexcept, no heap allocation.
+Status solve(const Problem& problem, const Vector& x0, const Bound* warm_active, Workspace& workspace,
+             Result& result, int max_iterations = -1) noexcept;
+
+/// Pure bound-constrained case (problem.E must have 0 rows, else InvalidInput):
+/// starts from 0 clipped into the box, with warm-start variables placed on the
+/// bound they name (if finite).  warm_active as in solve().
+Status solve_box(const Problem& problem, const Bound* warm_active, Workspace& workspace, Result& result,
+                 int max_iterations = -1) noexcept;
+
+// ======================================================== implementation ====
+namespace detail {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Marks result as InvalidInput: numeric fields NaN, per-row vectors empty.
+inline Status mark_invalid(Result& res) noexcept {
+  res.status = Status::InvalidInput;
+  res.iterations = 0;
+  res.degenerate_iterations = 0;
+  res.bland_iterations = 0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  res.objective = res.stationarity = res.sign_violation = nan;
+  res.bound_violation = res.equality_residual = nan;
+  res.active.fill(Bound::Free);
+  res.residual.resize(0);
+  res.multipliers.resize(0);
+  res.lambda.resize(0);
+  return res.status;
+}
+
+/// The active-set solver.  Tag only distinguishes instantiations (the library
+/// uses one, tests compiled with EIGEN_RUNTIME_NO_MALLOC use their own), so
+/// nothing here is compiled unless instantiated.
+template <class Tag>
+class ActiveSetSolver {
+ public:
+  ActiveSetSolver(const Problem& pb, Workspace& ws) noexcept : pb_(pb), ws_(ws) {}
+
+  Status run(const Vector& x0, const Bound* warm, Result& res, int max_iterations) noexcept {
+    res.iterations = 0;
+    res.degenerate_iterations = 0;
+    res.bland_iterations = 0;
+    res.x = x0;
+    if (!validate(x0)) return mark_invalid(res);
+
+    n_ = pb_.C.cols();
+    m_ = pb_.C.rows();
+    me_ = pb_.E.rows();
+    c_norm_ = pb_.C.norm();
+    d_norm_ = pb_.d.norm();
+    equilibrate_rows();
+    if (!start_is_feasible(x0)) {
+      mark_invalid(res);
+      res.status = Status::InfeasibleStart;
+      res.bound_violation = bound_violation_of(x0);
+      res.equality_residual = equality_residual_of(x0);
+      return res.status;
+    }
+
+    init_working_set(x0, warm);
+    if (me_ > 0) make_working_set_independent();
+
+    const int cap = max_iterations < 0 ? default_max_iterations(static_cast<int>(n_), static_cast<int>(me_))
+                                       : max_iterations;
+    int degenerate_run = 0;   // consecutive iterations without movement
+    int last_released = -1;   // variable released by the previous iteration
+    for (int it = 0; it < cap; ++it) {
+      res.iterations = it + 1;
+      const bool bland = degenerate_run >= kBlandAfter;
+      res.bland_iterations += bland ? 1 : 0;
+
+      compute_residual();
+      bool moved = false;
+      if (compute_direction()) {
+        int block = -1;
+        const double alpha = ratio_test(bland, block);
+        moved = alpha > 0.0;
+        take_step(alpha, block);
+        if (moved) {
+          degenerate_run = 0;
+          ws_.no_release.fill(false);
+        } else {
+          ++degenerate_run;
+          ++res.degenerate_iterations;
+          // Theory says a just-released bound is left, not re-hit; if rounding
+          // says otherwise, keep it held until x moves so it cannot ping-pong.
+          if (block >= 0 && block == last_released) ws_.no_release[static_cast<std::size_t>(block)] = true;
+        }
+        last_released = -1;
+        if (block >= 0) continue;  // working set grew; new subproblem
+        compute_residual();        // full step: at the subspace minimiser
+      }
+
+      compute_multipliers();
+      const int release = choose_release(bland);
+      if (release < 0) return finish(Status::Optimal, res);
+      ws_.state[static_cast<std::size_t>(release)] = Bound::Free;
+      factored_ = false;
+      last_released = release;
+      if (!moved) ++degenerate_run;
+    }
+    compute_residual();
+    if (!factored_) {
+      gather_free();
+      factor_equalities();
+    }
+    compute_multipliers();
+    return finish(Status::IterationLimit, res);
+  }
+
+ private:
+  using Index = Eigen::Index;
+
+  // ---------------------------------------------------------- input checks --
+  bool validate(const Vector& x0) const noexcept {
+    const Index n = pb_.C.cols();
+    if (pb_.d.size() != pb_.C.rows() || pb_.lo.size() != n || pb_.hi.size() != n || x0.size() != n) return false;
+    if (pb_.f.size() != pb_.E.rows()) return false;
+    if (pb_.E.rows() > 0 && pb_.E.cols() != n) return false;
+    if (!pb_.C.allFinite() || !pb_.d.allFinite() || !x0.allFinite() || !pb_.f.allFinite()) return false;
+    if (pb_.E.rows() > 0 && !pb_.E.allFinite()) return false;
+    for (Index j = 0; j < n; ++j) {
+      const double l = pb_.lo[j], h = pb_.hi[j];
+      if (std::isnan(l) || std::isnan(h) || l > h || l == kInf || h == -kInf) return false;
+    }
+    return true;
+  }
+
+  // Normalise equality rows so rank and feasibility tests are scale free.
+  void equilibrate_rows() noexcept {
+    ws_.es.resize(me_, n_);
+    ws_.fs.resize(me_);
+    ws_.row_scale.resize(me_);
+    for (Index i = 0; i < me_; ++i) {
+      const double s = pb_.E.row(i).norm();
+      const double inv = s > 0.0 ? 1.0 / s : 1.0;
+      ws_.es.row(i) = pb_.E.row(i) * inv;
+      ws_.fs[i] = pb_.f[i] * inv;
+      ws_.row_scale[i] = inv;
+    }
+  }
+
+  double x_scale_of(const Vector& x) const noexcept {
+    const double xs = x.size() > 0 ? x.template lpNorm<Eigen::Infinity>() : 0.0;
+    return c_norm_ > 0.0 ? std::max(xs, d_norm_ / c_norm_) : xs;
+  }
+
+  bool start_is_feasible(const Vector& x0) const noexcept {
+    const double tol_b = kFeasibilityTol * x_scale_of(x0);
+    for (Index j = 0; j < n_; ++j)
+      if (x0[j] < pb_.lo[j] - tol_b || x0[j] > pb_.hi[j] + tol_b) return false;
+    const double x_inf = n_ > 0 ? x0.template lpNorm<Eigen::Infinity>() : 0.0;
+    for (Index i = 0; i < me_; ++i) {
+      const double res_i = std::abs(ws_.es.row(i).dot(x0) - ws_.fs[i]);
+      const double tol_i = kFeasibilityTol * (ws_.es.row(i).template lpNorm<1>() * x_inf + std::abs(ws_.fs[i]));
+      if (res_i > tol_i) return false;
+    }
+    return true;
+  }
+
+  double bound_violation_of(const Vector& x) const noexcept {
+    double v = 0.0;
+    for (Index j = 0; j < n_; ++j) v = std::max({v, pb_.lo[j] - x[j], x[j] - pb_.hi[j]});
+    return v;
+  }
+
+  double equality_residual_of(const Vector& x) const noexcept {
+    double v = 0.0;
+    for (Index i = 0; i < me_; ++i) v = std::max(v, std::abs(pb_.E.row(i).dot(x) - pb_.f[i]));
+    return v;
+  }
+
+  // --------------------------------------------------------- working set --
+  void init_working_set(const Vector& x0, const Bound* warm) noexcept {
+    ws_.x = x0;
+    const double tol_b = kFeasibilityTol * x_scale_of(x0);
+    ws_.state.fill(Bound::Free);
+    ws_.no_release.fill(false);
+    for (Index j = 0; j < n_; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      const double l = pb_.lo[j], h = pb_.hi[j];
+      double& xj = ws_.x[j];
+      xj = std::min(std::max(xj, l), h);
+      if (l == h) {
+        ws_.state[ju] = Bound::Fixed;
+        xj = l;
+        continue;
+      }
+      const bool at_lo = std::isfinite(l) && xj - l <= tol_b;
+      const bool at_hi = std::isfinite(h) && h - xj <= tol_b;
+      Bound want = Bound::Free;
+      if (warm != nullptr) {
+        want = warm[j];
+      } else if (at_lo) {
+        want = Bound::Lower;
+      } else if (at_hi) {
+        want = Bound::Upper;
+      }
+      if (want == Bound::Lower && at_lo) {
+        ws_.state[ju] = Bound::Lower;
+        xj = l;
+      } else if (want == Bound::Upper && at_hi) {
+        ws_.state[ju] = Bound::Upper;
+        xj = h;
+      }
+    }
+    factored_ = false;
+  }
+
+  // Rank of E restricted to the columns whose state satisfies pred.
+  template <class Pred>
+  Index eq_rank_of(Pred pred) noexcept {
+    Index nf = 0;
+    for (Index j = 0; j < n_; ++j)
+      if (pred(j)) ws_.free_idx[static_cast<std::size_t>(nf++)] = static_cast<int>(j);
+    if (nf == 0) return 0;
+    ws_.eft.resize(nf, me_);
+    for (Index k = 0; k < nf; ++k) ws_.eft.row(k) = ws_.es.col(ws_.free_idx[static_cast<std::size_t>(k)]).transpose();
+    ws_.eq_qr.compute(ws_.eft);
+    return leading_rank(ws_.eq_qr.matrixQR(), kRankTol);
+  }
+
+  // The working set {E rows} U {held bounds} must be linearly independent, i.e.
+  // rank(E_F) == rank(E over non-fixed columns); otherwise lambda is not unique
+  // and bound multipliers are meaningless.  Release held bounds (in index
+  // order) that raise rank(E_F) until it matches.  Blocking steps preserve the
+  // property (a blocking column is a combination of the other free columns).
+  void make_working_set_independent() noexcept {
+    const Index target = eq_rank_of([&](Index j) { return ws_.state[static_cast<std::size_t>(j)] != Bound::Fixed; });
+    Index current = eq_rank_of([&](Index j) { return ws_.state[static_cast<std::size_t>(j)] == Bound::Free; });
+    for (Index j = 0; j < n_ && current < target; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      const Bound held = ws_.state[ju];
+      if (held != Bound::Lower && held != Bound::Upper) continue;
+      ws_.state[ju] = Bound::Free;
+      const Index trial = eq_rank_of([&](Index k) { return ws_.state[static_cast<std::size_t>(k)] == Bound::Free; });
+      if (trial > current) {
+        current = trial;
+      } else {
+        ws_.state[ju] = held;
+      }
+    }
+    factored_ = false;
+  }
+
+  // Number of leading diagonal entries of a column-pivoted R above tol.
+  template <class QrMatrix>
+  static Index leading_rank(const QrMatrix& qr, double tol) noexcept {
+    const Index k = std::min(qr.rows(), qr.cols());
+    Index r = 0;
+    while (r < k && std::abs(qr(r, r)) > tol) ++r;
+    return r;
+  }
+
+  void gather_free() noexcept {
+    nf_ = 0;
+    for (Index j = 0; j < n_; ++j)
+      if (ws_.state[static_cast<std::size_t>(j)] == Bound::Free)
+        ws_.free_idx[static_cast<std::size_t>(nf_++)] = static_cast<int>(j);
+  }
+
+  // QR of E_F^T: its trailing Q columns give the nullspace basis Z, and the
+  // same factors yield lambda.  Valid until the working set changes.
+  void factor_equalities() noexcept {
+    eq_rank_ = 0;
+    factored_ = true;
+    if (me_ == 0 || nf_ == 0) return;
+    ws_.eft.resize(nf_, me_);
+    for (Index k = 0; k < nf_; ++k) ws_.eft.row(k) = ws_.es.col(ws_.free_idx[static_cast<std::size_t>(k)]).transpose();
+    ws_.eq_qr.compute(ws_.eft);
+    eq_rank_ = leading_rank(ws_.eq_qr.matrixQR(), kRankTol);
+    ws_.q = ws_.eq_qr.householderQ();
+  }
+
+  void compute_residual() noexcept {
+    ws_.r.resize(m_);
+    if (m_ > 0) ws_.r.noalias() = pb_.C * ws_.x;
+    ws_.r -= pb_.d;
+  }
+
+  // ------------------------------------------------------------ direction --
+  // Minimises 1/2||C (x + p) - d||^2 over p with p_j = 0 on held bounds and
+  // E p = 0 (minimum-norm p).  Returns false when p is (numerically) zero.
+  bool compute_direction() noexcept {
+    gather_free();
+    factor_equalities();
+    ws_.p.setZero(n_);
+    if (nf_ == 0) return false;
+    const Index nz = nf_ - eq_rank_;
+    if (nz == 0) return false;
+
+    ws_.cf.resize(m_, nf_);
+    for (Index k = 0; k < nf_; ++k) ws_.cf.col(k) = pb_.C.col(ws_.free_idx[static_cast<std::size_t>(k)]);
+    if (me_ > 0) {
+      ws_.a.resize(m_, nz);
+      if (m_ > 0) ws_.a.noalias() = ws_.cf * ws_.q.rightCols(nz);
+    } else {
+      ws_.a = ws_.cf;
+    }
+    ws_.rhs = -ws_.r;
+    min_norm_least_squares();  // ws_.y (nz)
+    ws_.vf.resize(nf_);
+    if (me_ > 0) {
+      ws_.vf.noalias() = ws_.q.rightCols(nz) * ws_.y;
+    } else {
+      ws_.vf = ws_.y;
+    }
+    for (Index k = 0; k < nf_; ++k) ws_.p[ws_.free_idx[static_cast<std::size_t>(k)]] = ws_.vf[k];
+    const double p_inf = ws_.p.template lpNorm<Eigen::Infinity>();
+    return p_inf > kStepTol * x_scale_of(ws_.x);
+  }
+
+  // ws_.y = minimum-norm minimiser of ||a y - rhs|| with rank decided by
+  // |R_kk| > kRankTol * c_norm.  Column-pivoted QR a P = Q [R11 R12; 0 ~0],
+  // then the minimum-norm solution of [R11 R12] w = (Q^T rhs)_1 via a QR of
+  // [R11 R12]^T, and y = P w.  Done by hand because Eigen's COD::solve
+  // allocates a temporary in the rank-deficient case.
+  void min_norm_least_squares() noexcept {
+    const Index k = ws_.a.cols();
+    ws_.y.setZero(k);
+    if (m_ == 0 || k == 0) return;
+    const double tol = kRankTol * c_norm_;
+    double a_max = 0.0;
+    for (Index j = 0; j < k; ++j) a_max = std::max(a_max, ws_.a.col(j).norm());
+    if (!(a_max > tol)) return;
+
+    ws_.ls_qr.compute(ws_.a);
+    const Index r = leading_rank(ws_.ls_qr.matrixQR(), tol);
+    if (r == 0) return;
+    ws_.rhs.applyOnTheLeft(ws_.ls_qr.householderQ().adjoint());  // rhs <- Q^T rhs
+    ws_.z = ws_.rhs.head(r);
+    ws_.w.setZero(k);
+    if (r == k) {
+      ws_.ls_qr.matrixQR().topLeftCorner(r, r).template triangularView<Eigen::Upper>().solveInPlace(ws_.z);
+      ws_.w.head(r) = ws_.z;
+    } else {
+      ws_.mt = ws_.ls_qr.matrixQR().topRows(r).template triangularView<Eigen::Upper>().transpose();
+      ws_.mn_qr.compute(ws_.mt);  // mt = Q2 R2, so [R11 R12] = R2^T Q2^T
+      ws_.mn_qr.matrixQR().topLeftCorner(r, r).template triangularView<Eigen::Upper>().transpose().solveInPlace(ws_.z);
+      ws_.w.head(r) = ws_.z;
+      ws_.w.applyOnTheLeft(ws_.mn_qr.householderQ());
+    }
+    ws_.y = ws_.ls_qr.colsPermutation() * ws_.w;
+  }
+
+  // Largest alpha in [0, 1] keeping the free variables in the box; block gets
+  // the first bound hit (ties: larger |p_i| normally, smallest index under Bland).
+  double ratio_test(bool bland, int& block) const noexcept {
+    const double p_inf = ws_.p.template lpNorm<Eigen::Infinity>();
+    const double ignore = kDirectionTol * p_inf;
+    double alpha = 1.0;
+    double block_p = 0.0;
+    block = -1;
+    for (Index k = 0; k < nf_; ++k) {
+      const int j = ws_.free_idx[static_cast<std::size_t>(k)];
+      const double pj = ws_.p[j];
+      if (std::abs(pj) <= ignore) continue;
+      double t;
+      if (pj < 0.0 && std::isfinite(pb_.lo[j])) {
+        t = (pb_.lo[j] - ws_.x[j]) / pj;
+      } else if (pj > 0.0 && std::isfinite(pb_.hi[j])) {
+        t = (pb_.hi[j] - ws_.x[j]) / pj;
+      } else {
+        continue;
+      }
+      t = std::max(t, 0.0);
+      const bool better = block < 0 ? t < alpha
+                                    : (t < alpha || (t == alpha && !bland && std::abs(pj) > block_p));
+      if (better) {
+        alpha = t;
+        block = j;
+        block_p = std::abs(pj);
+      }
+    }
+    return alpha;
+  }
+
+  void take_step(double alpha, int block) noexcept {
+    for (Index k = 0; k < nf_; ++k) {
+      const int j = ws_.free_idx[static_cast<std::size_t>(k)];
+      ws_.x[j] = std::min(std::max(ws_.x[j] + alpha * ws_.p[j], pb_.lo[j]), pb_.hi[j]);
+    }
+    if (block >= 0) {
+      const bool lower = ws_.p[block] < 0.0;
+      ws_.x[block] = lower ? pb_.lo[block] : pb_.hi[block];
+      ws_.state[static_cast<std::size_t>(block)] = lower ? Bound::Lower : Bound::Upper;
+      factored_ = false;
+    }
+  }
+
+  // ---------------------------------------------------------- multipliers --
+  // g = C^T r; lambda solves E_F^T lambda = g_F in least squares (unique on
+  // E^T lambda because the working set is independent); mu = g - E^T lambda.
+  void compute_multipliers() noexcept {
+    ws_.g.resize(n_);
+    if (m_ > 0) {
+      ws_.g.noalias() = pb_.C.transpose() * ws_.r;
+    } else {
+      ws_.g.setZero();
+    }
+    ws_.lam.setZero(me_);
+    if (me_ > 0 && nf_ > 0 && eq_rank_ > 0) {
+      ws_.vf.resize(nf_);
+      for (Index k = 0; k < nf_; ++k) ws_.vf[k] = ws_.g[ws_.free_idx[static_cast<std::size_t>(k)]];
+      ws_.w.resize(nf_);
+      ws_.w.noalias() = ws_.q.transpose() * ws_.vf;
+      ws_.z = ws_.w.head(eq_rank_);
+      ws_.eq_qr.matrixQR().topLeftCorner(eq_rank_, eq_rank_).template triangularView<Eigen::Upper>().solveInPlace(ws_.z);
+      ws_.w.setZero(me_);
+      ws_.w.head(eq_rank_) = ws_.z;
+      ws_.lam = ws_.eq_qr.colsPermutation() * ws_.w;
+    }
+    ws_.etl.resize(n_);
+    if (me_ > 0) {
+      ws_.etl.noalias() = ws_.es.transpose() * ws_.lam;
+    } else {
+      ws_.etl.setZero();
+    }
+    ws_.mu = ws_.g - ws_.etl;
+  }
+
+  double g_scale() const noexcept {
+    const double x2 = n_ > 0 ? ws_.x.norm() : 0.0;
+    return c_norm_ * (c_norm_ * x2 + d_norm_);
+  }
+
+  static double wrong_sign(Bound b, double mu) noexcept {
+    if (b == Bound::Lower) return -mu;
+    if (b == Bound::Upper) return mu;
+    return -kInf;
+  }
+
+  // Bound to release, or -1 when all held multipliers have the right sign.
+  int choose_release(bool bland) const noexcept {
+    const double tol = kMultiplierTol * g_scale();
+    int best = -1;
+    double best_v = tol;
+    for (Index j = 0; j < n_; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      if (ws_.no_release[ju]) continue;
+      const double v = wrong_sign(ws_.state[ju], ws_.mu[j]);
+      if (!(v > tol)) continue;
+      if (bland) return static_cast<int>(j);
+      if (v > best_v) {
+        best_v = v;
+        best = static_cast<int>(j);
+      }
+    }
+    return best;
+  }
+
+  // --------------------------------------------------------------- output --
+  Status finish(Status status, Result& res) const noexcept {
+    res.status = status;
+    res.x = ws_.x;
+    res.active.fill(Bound::Free);
+    std::copy_n(ws_.state.begin(), n_, res.active.begin());
+    res.residual = ws_.r;
+    res.objective = 0.5 * ws_.r.squaredNorm();
+    res.multipliers.resize(n_);
+    res.stationarity = 0.0;
+    res.sign_violation = 0.0;
+    for (Index j = 0; j < n_; ++j) {
+      const Bound b = ws_.state[static_cast<std::size_t>(j)];
+      if (b == Bound::Free) {
+        res.multipliers[j] = 0.0;
+        res.stationarity = std::max(res.stationarity, std::abs(ws_.mu[j]));
+      } else {
+        res.multipliers[j] = ws_.mu[j];
+        res.sign_violation = std::max(res.sign_violation, wrong_sign(b, ws_.mu[j]));
+      }
+    }
+    res.lambda = ws_.lam.cwiseProduct(ws_.row_scale);
+    res.bound_violation = bound_violation_of(ws_.x);
+    res.equality_residual = equality_residual_of(ws_.x);
+    return status;
+  }
+
+  const Problem& pb_;
+  Workspace& ws_;
+  Index n_ = 0, m_ = 0, me_ = 0;
+  Index nf_ = 0;       // number of free variables (ws_.free_idx)
+  Index eq_rank_ = 0;  // numerical rank of E_F
+  bool factored_ = false;
+  double c_norm_ = 0.0, d_norm_ = 0.0;
+};
+
+template <class Tag>
+Status solve_impl(const Problem& problem, const Vector& x0, const Bound* warm_active, Workspace& workspace,
+                  Result& result, int max_iterations) noexcept {
+  ActiveSetSolver<Tag> solver(problem, workspace);
+  return solver.run(x0, warm_active, result, max_iterations);
+}
+
+template <class Tag>
+Status solve_box_impl(const Problem& problem, const Bound* warm_active, Workspace& workspace, Result& result,
+                      int max_iterations) noexcept {
+  if (problem.E.rows() != 0 || problem.f.size() != 0) {
+    result.x.resize(0);
+    return mark_invalid(result);
+  }
+  const Eigen::Index n = problem.C.cols();
+  workspace.x_start.setZero(n);
+  if (problem.lo.size() == n && problem.hi.size() == n) {  // else solve() reports the mismatch
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double l = problem.lo[j], h = problem.hi[j];
+      double v = 0.0;
+      if (warm_active != nullptr) {
+        if (warm_active[j] == Bound::Lower && std::isfinite(l)) v = l;
+        if (warm_active[j] == Bound::Upper && std::isfinite(h)) v = h;
+      }
+      // NaN or inverted bounds are rejected by solve(); only keep v finite here.
+      if (v < l) v = l;
+      if (v > h) v = h;
+      workspace.x_start[j] = std::isfinite(v) ? v : 0.0;
+    }
+  }
+  return solve_impl<Tag>(problem, workspace.x_start, warm_active, workspace, result, max_iterations);
+}
+
+}  // namespace detail
+}  // namespace ftforce::bvls
