@@ -1,0 +1,206 @@
+// apps/ftforce/cli_common.cpp — see cli_common.hpp.
+#include "cli_common.hpp"
+
+#include "ftforce/robots.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <system_error>
+
+namespace ftforce::cli {
+
+// --- CommandRunner ----------------------------------------------------------------------------
+
+void CommandRunner::add(const CLI::App* subcommand, CommandFn action) {
+  commands_.emplace_back(subcommand, std::move(action));
+}
+
+int CommandRunner::run(const CLI::App& app) const {
+  for (const CLI::App* selected : app.get_subcommands()) {
+    for (const auto& [subcommand, action] : commands_) {
+      if (subcommand == selected) return action();
+    }
+  }
+  throw UsageError("no subcommand given (see ftforce --help)");
+}
+
+// --- the robot -----------------------------------------------------------------------------------
+
+void add_robot_options(CLI::App& sub, RobotSource& source) {
+  std::string names;
+  for (const std::string& name : robots::names()) names += (names.empty() ? "" : ", ") + name;
+  sub.add_option("--robot", source.robot, "Built-in robot: " + names)->required()->type_name("NAME");
+}
+
+Chain resolve_robot(const RobotSource& source) {
+  try {
+    return robots::by_name(source.robot);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--robot: ") + e.what());
+  }
+}
+
+// --- joint values ----------------------------------------------------------------------------------
+
+namespace {
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) return {};
+  const auto last = text.find_last_not_of(" \t");
+  return text.substr(first, last - first + 1);
+}
+}  // namespace
+
+Eigen::VectorXd parse_joint_values(const std::string& text, const Chain& chain, bool degrees,
+                                   const std::string& option) {
+  const std::string joints = "robot '" + chain.name() + "' has " + std::to_string(chain.dof()) + " joints";
+  if (trim(text).empty()) throw UsageError(option + " is empty; " + joints);
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string token =
+        trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    const std::string where = option + " value " + std::to_string(values.size() + 1);
+    if (token.empty()) throw UsageError(where + " is empty (in '" + text + "')");
+    // from_chars takes no leading '+'; accept it as users write it.
+    const char* begin = token.data() + (token[0] == '+' ? 1 : 0);
+    const char* end = token.data() + token.size();
+    double value = 0.0;
+    const auto [ptr, ec] = std::from_chars(begin, end, value);
+    if (ec == std::errc::result_out_of_range) throw UsageError(where + " '" + token + "' is out of range");
+    if (ec != std::errc() || ptr != end || begin == end) throw UsageError(where + " '" + token + "' is not a number");
+    if (!std::isfinite(value)) throw UsageError(where + " '" + token + "' is not a finite number");
+    values.push_back(value);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (static_cast<int>(values.size()) != chain.dof()) {
+    throw UsageError(option + " has " + std::to_string(values.size()) + " values; " + joints);
+  }
+  Eigen::VectorXd q(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    const bool convert = degrees && chain.joint(i).type == JointType::Revolute;
+    q[i] = convert ? values[static_cast<std::size_t>(i)] * (std::numbers::pi / 180.0) : values[static_cast<std::size_t>(i)];
+  }
+  return q;
+}
+
+// --- formats and frames ------------------------------------------------------------------------------
+
+void add_format_option(CLI::App& sub, std::string& format) {
+  sub.add_option("--format", format, "Output format")
+      ->check(CLI::IsMember({"table", "json"}))
+      ->capture_default_str();
+}
+
+Format parse_format(const std::string& text) {
+  if (text == "table") return Format::Table;
+  if (text == "json") return Format::Json;
+  throw UsageError("--format '" + text + "' is not one of: table, json");
+}
+
+void add_frame_option(CLI::App& sub, std::string& frame) {
+  sub.add_option("--frame", frame, "Frame of the Jacobian: base (world) or tool (end effector)")
+      ->check(CLI::IsMember({"base", "tool"}))
+      ->capture_default_str();
+}
+
+Frame parse_frame(const std::string& text) {
+  if (text == "base") return Frame::Base;
+  if (text == "tool") return Frame::Tool;
+  throw UsageError("--frame '" + text + "' is not one of: base, tool");
+}
+
+void add_output_option(CLI::App& sub, std::string& path) {
+  sub.add_option("--output", path, "Write the output to this file (atomically) instead of standard output")
+      ->type_name("PATH");
+}
+
+// --- output ------------------------------------------------------------------------------------------
+
+namespace {
+[[noreturn]] void fail_write(const std::string& path, const std::string& what, int error) {
+  throw std::runtime_error("cannot write '" + path + "': " + what + ": " + std::strerror(error));
+}
+}  // namespace
+
+void write_output(const std::string& path, const std::string& text) {
+  if (path.empty()) {
+    std::cout << text << std::flush;
+    if (!std::cout) throw std::runtime_error("cannot write to standard output");
+    return;
+  }
+  const std::filesystem::path target(path);
+  std::error_code ec;
+  if (!target.has_filename() || std::filesystem::is_directory(target, ec)) {
+    throw std::runtime_error("cannot write '" + path + "': it is a directory, not a file name");
+  }
+  const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  // A name of our own in the same folder (rename is atomic only within one file system).
+  // O_EXCL makes it ours; mode 0666 lets the umask decide the final permissions.
+  std::string temporary;
+  int fd = -1;
+  for (int attempt = 0; fd < 0; ++attempt) {
+    temporary = (folder / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                           std::to_string(attempt)))
+                    .string();
+    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && (errno != EEXIST || attempt >= 100)) fail_write(path, "cannot create a temporary file", errno);
+  }
+  const char* data = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t written = ::write(fd, data, left);
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      ::unlink(temporary.c_str());
+      fail_write(path, "write failed", error);
+    }
+    data += written;
+    left -= static_cast<std::size_t>(written);
+  }
+  const int synced = ::fsync(fd);
+  const int sync_error = errno;
+  if (::close(fd) != 0 || synced != 0) {
+    const int error = synced != 0 ? sync_error : errno;
+    ::unlink(temporary.c_str());
+    fail_write(path, "flush failed", error);
+  }
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temporary.c_str());
+    fail_write(path, "rename failed", error);
+  }
+}
+
+std::string fixed(double value, int digits) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << value;
+  std::string text = out.str();
+  // "-0.000000" reads as a sign error in a table; a value that rounds to zero is zero.
+  if (text.front() == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
+  return text;
+}
+
+std::string one_line(const std::string& message) {
+  std::string line;
+  line.reserve(message.size());
+  for (const char c : message) line += (c == '\n' || c == '\r') ? ' ' : c;
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  return line;
+}
+
+}  // namespace ftforce::cli

@@ -1,0 +1,105 @@
+// apps/ftforce/cli_common.hpp — what every subcommand of the `ftforce` tool shares:
+// registration (CommandRunner), the error contract, the robot option seam, joint-vector
+// parsing, output formats and atomic output. See main.cpp for how a subcommand is added.
+#pragma once
+
+#include "ftforce/chain.hpp"
+#include "ftforce/kinematics.hpp"
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ftforce::cli {
+
+/// Exit statuses of the tool.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitUsage = 2;     ///< bad input: one line on stderr, nothing on stdout
+inline constexpr int kExitInternal = 3;  ///< an exception that is not a std::exception
+
+/// A bad input. main prints "ftforce: error: <what()>" on one line and exits kExitUsage,
+/// as it does for every std::exception (the library's std::invalid_argument included).
+class UsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The action of one subcommand, run after parsing succeeded; returns the exit status.
+/// It writes its result through write_output and reports bad input by throwing.
+using CommandFn = std::function<int()>;
+
+/// Binds each registered subcommand to its action. main parses, then calls run().
+class CommandRunner {
+ public:
+  /// Registers `action` for `subcommand` (a CLI::App made by app.add_subcommand).
+  void add(const CLI::App* subcommand, CommandFn action);
+  /// Runs the action of the subcommand the user selected; UsageError when none was.
+  [[nodiscard]] int run(const CLI::App& app) const;
+
+ private:
+  std::vector<std::pair<const CLI::App*, CommandFn>> commands_;
+};
+
+// --- the subcommands: one cmd_<name>.cpp each -------------------------------------------------
+/// `ftforce robots`: the built-in robot models.
+void register_robots(CLI::App& app, CommandRunner& run);
+/// `ftforce kinematics`: tool pose, Jacobian and gravity torque at one pose.
+void register_kinematics(CLI::App& app, CommandRunner& run);
+/// `ftforce solve`: a scenario file through every fault and strategy it lists.
+void register_solve(CLI::App& app, CommandRunner& run);
+/// `ftforce paper`: the paper's tables reproduced, with the optimum beside them.
+void register_paper(CLI::App& app, CommandRunner& run);
+
+// --- the robot a subcommand works on --------------------------------------------------------------
+/// Where "the robot" comes from. Today only --robot NAME (a built-in model).
+/// Seam for URDF: add `urdf`, `base_link`, `tip_link` here, their options in
+/// add_robot_options (--urdf PATH [--base LINK] [--tip LINK], exclusive with --robot, e.g.
+/// an option group with require_option(1)), and the branch in resolve_robot. Subcommands
+/// only call these two functions, so none of them changes.
+struct RobotSource {
+  std::string robot;  ///< built-in robot name (ftforce::robots::names())
+};
+/// Adds the options that select the robot to `sub`, storing into `source` (which must
+/// outlive parsing).
+void add_robot_options(CLI::App& sub, RobotSource& source);
+/// The chain the options name; throws UsageError naming the option and the problem.
+[[nodiscard]] Chain resolve_robot(const RobotSource& source);
+
+// --- joint values ---------------------------------------------------------------------------------------
+/// Parses comma-separated joint values ("0.1, -2,3e-1") for `chain`: exactly chain.dof()
+/// finite numbers. With `degrees`, revolute joints are converted from deg to rad
+/// (prismatic values stay in m). Throws UsageError naming `option` and the bad value.
+[[nodiscard]] Eigen::VectorXd parse_joint_values(const std::string& text, const Chain& chain, bool degrees,
+                                                 const std::string& option = "--q");
+
+// --- output formats and frames ------------------------------------------------------------------------
+enum class Format { Table, Json };
+/// Adds `--format table|json` (default table) to `sub`; CLI11 rejects other values.
+void add_format_option(CLI::App& sub, std::string& format);
+/// "table" / "json" -> Format; UsageError otherwise.
+[[nodiscard]] Format parse_format(const std::string& text);
+/// Adds `--frame base|tool` (default tool, the paper's frame) to `sub`.
+void add_frame_option(CLI::App& sub, std::string& frame);
+/// "base" / "tool" -> Frame; UsageError otherwise.
+[[nodiscard]] Frame parse_frame(const std::string& text);
+/// Adds `--output PATH` to `sub` (empty: standard output).
+void add_output_option(CLI::App& sub, std::string& path);
+
+/// Writes `text` to standard output when `path` is empty; otherwise atomically to `path`:
+/// a temporary file in the same folder, flushed and synced, then renamed over `path`, so a
+/// reader never sees a partial file and a failure leaves any old file untouched.
+/// Throws std::runtime_error naming the path and the system error.
+void write_output(const std::string& path, const std::string& text);
+
+/// `value` with `digits` decimals, for tables ("-0.000000" printed as "0.000000").
+[[nodiscard]] std::string fixed(double value, int digits = 6);
+
+/// The message as one line (newlines become spaces, trailing space dropped), for stderr.
+[[nodiscard]] std::string one_line(const std::string& message);
+
+}  // namespace ftforce::cli
