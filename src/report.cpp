@@ -1,0 +1,449 @@
+// report.cpp — Results to JSON (nlohmann), fixed-width text and CSV, and the scenario run
+// that produces them (see report.hpp; the formats are documented in
+// docs/scenario-format.md).
+#include "ftforce/report.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace ftforce::report {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+bool bit(std::uint32_t mask, int i) { return ((mask >> i) & 1u) != 0; }
+
+// Short form for messages: 6 significant digits.
+std::string short_number(double value) {
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  std::ostringstream out;
+  out << std::setprecision(6) << value;
+  return out.str();
+}
+
+// Shortest text that reads back as the same double (CSV).
+std::string exact_number(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+// Fixed 4 decimals for tables; a value that rounds to zero prints without a sign.
+std::string fixed(double value) {
+  if (std::isinf(value)) return "none";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(4) << value;
+  std::string text = out.str();
+  if (text.front() == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
+  return text;
+}
+
+const char* component_unit(Component c) {
+  return static_cast<int>(c) < static_cast<int>(Component::Mx) ? "N" : "N m";
+}
+
+const char* joint_unit(JointType type) { return type == JointType::Revolute ? "N m" : "N"; }
+
+std::string joint_label(const Report& r, int i) { return std::to_string(r.task.joints[static_cast<std::size_t>(i)] + 1); }
+
+std::string status_name(Status status) { return to_string(status); }
+
+// ---- JSON -----------------------------------------------------------------------------------
+
+Json finite_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+template <class Vector>
+Json numbers(const Vector& v) {
+  Json out = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(finite_or_null(v[i]));
+  return out;
+}
+
+// A task-joint vector with null for the locked joints.
+template <class Vector>
+Json joint_numbers(const Vector& v, std::uint32_t locked) {
+  Json out = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    out.push_back(bit(locked, static_cast<int>(i)) ? Json(nullptr) : finite_or_null(v[i]));
+  }
+  return out;
+}
+
+Json flags(std::uint32_t mask, int count) {
+  Json out = Json::array();
+  for (int i = 0; i < count; ++i) out.push_back(bit(mask, i));
+  return out;
+}
+
+Json strategy_json(const Report& report, const Result& r) {
+  const int m = static_cast<int>(report.task.components.size());
+  const int nt = static_cast<int>(report.task.joints.size());
+  Json out;
+  out["torque"] = joint_numbers(r.torque, r.locked);
+  out["torque_change"] = joint_numbers(r.torque_change, r.locked);
+  out["manipulator_force"] = numbers(r.manipulator_force);
+  out["human_force"] = numbers(r.human_force);
+  out["human_change"] = numbers(r.human_change);
+  out["final_jump"] = numbers(r.final_jump);
+  out["final_jump_norm"] = r.final_jump_norm;
+  out["human_saturated"] = flags(r.human_saturated, m);
+  out["status"] = status_name(r.status);
+  out["torque_violation"] = flags(r.torque_violation, nt);
+  if (r.strategy == Strategy::Optimal) {
+    out["active"] = {{"human", flags(r.human_active, m)}, {"joints", flags(r.torque_active, nt)}};
+    out["iterations"] = r.iterations;
+    out["torque_bound"] = r.motor_torque_bounded ? "motor" : "task";
+  }
+  return out;
+}
+
+Json report_json(const Report& r) {
+  Json out;
+  out["robot"] = r.robot;
+  if (!r.source.empty()) out["source"] = r.source;
+  out["frame"] = to_string(r.task.frame);
+  Json components = Json::array();
+  for (Component c : r.task.components) components.push_back(to_string(c));
+  out["components"] = components;
+  Json joints = Json::array();
+  for (int j : r.task.joints) joints.push_back(j + 1);
+  out["joints"] = joints;
+  out["joint_names"] = r.joint_names;
+  out["task_force"] = numbers(r.task_force);
+  out["manipulator_force"] = numbers(r.manipulator_force);
+  out["human_force"] = numbers(r.human_force);
+  out["human_limit"] = {{"min", numbers(r.human_min)}, {"max", numbers(r.human_max)}};
+  out["torque"] = numbers(r.torque);
+  out["gravity_torque"] = r.motor_torque_bounded ? numbers(r.gravity_torque) : Json(nullptr);
+  out["torque_limit"] = {{"min", numbers(r.torque_min)}, {"max", numbers(r.torque_max)}};
+  out["torque_bound"] = r.motor_torque_bounded ? "motor" : "task";
+  out["rank"] = r.rank;
+  out["prefer"] = to_string(r.prefer);
+  Json faults = Json::array();
+  for (const FaultReport& f : r.faults) {
+    Json fault;
+    Json locked = Json::array();
+    for (int j : f.faults.joints()) locked.push_back(j + 1);
+    fault["locked"] = locked;
+    if (!f.results.empty()) {
+      fault["rank"] = f.results.front().rank_after;
+      fault["jump_at_fault"] = numbers(f.results.front().jump_at_fault);
+    }
+    Json strategies = Json::object();
+    for (const Result& result : f.results) strategies[to_string(result.strategy)] = strategy_json(r, result);
+    fault["strategies"] = strategies;
+    faults.push_back(fault);
+  }
+  out["faults"] = faults;
+  out["warnings"] = r.warnings;
+  return out;
+}
+
+// ---- table -------------------------------------------------------------------------------------
+
+constexpr int kLabelWidth = 26;
+constexpr int kColumnWidth = 15;
+
+class TextTable {
+ public:
+  explicit TextTable(std::ostringstream& out) : out_(out) {}
+  void row(const std::string& label, const std::vector<std::string>& cells) {
+    out_ << std::left << std::setw(kLabelWidth) << label << std::right;
+    for (const std::string& cell : cells) out_ << std::setw(kColumnWidth) << cell;
+    out_ << "\n";
+  }
+
+ private:
+  std::ostringstream& out_;
+};
+
+std::vector<std::string> component_headers(const Report& r) {
+  std::vector<std::string> out;
+  for (Component c : r.task.components) out.push_back(std::string(to_string(c)) + " (" + component_unit(c) + ")");
+  return out;
+}
+
+std::vector<std::string> joint_headers(const Report& r) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < r.task.joints.size(); ++i) {
+    out.push_back("joint " + std::to_string(r.task.joints[i] + 1) + " (" + joint_unit(r.joint_types[i]) + ")");
+  }
+  return out;
+}
+
+template <class Vector>
+std::vector<std::string> cells(const Vector& v, std::uint32_t locked = 0) {
+  std::vector<std::string> out;
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(bit(locked, static_cast<int>(i)) ? "locked" : fixed(v[i]));
+  return out;
+}
+
+std::vector<std::string> yes_no(std::uint32_t mask, int count, std::uint32_t locked = 0) {
+  std::vector<std::string> out;
+  for (int i = 0; i < count; ++i) out.push_back(bit(locked, i) ? "locked" : (bit(mask, i) ? "yes" : "no"));
+  return out;
+}
+
+std::string norm_unit(const Report& r) {
+  bool force = false, moment = false;
+  for (Component c : r.task.components) (static_cast<int>(c) < static_cast<int>(Component::Mx) ? force : moment) = true;
+  if (force && moment) return "(N and N m mixed)";
+  return force ? "N" : "N m";
+}
+
+std::string locked_text(const FaultSet& faults) {
+  const std::vector<int> joints = faults.joints();
+  std::string text = joints.size() == 1 ? "joint " : "joints ";
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += std::to_string(joints[i] + 1);
+  }
+  return text + " locked";
+}
+
+// ---- CSV ---------------------------------------------------------------------------------------
+
+std::string csv_bool(bool value) { return value ? "true" : "false"; }
+
+}  // namespace
+
+Report make_report(const Solver& solver, const Cooperation& state, std::string robot) {
+  Report r;
+  r.robot = std::move(robot);
+  r.task = solver.task();
+  for (int j : r.task.joints) {
+    r.joint_types.push_back(solver.chain().joint(j).type);
+    r.joint_names.push_back(solver.chain().joint(j).name);
+  }
+  r.task_force = solver.task_force();
+  r.manipulator_force = solver.manipulator_force();
+  r.human_force = solver.human_force();
+  r.human_min = state.human_min;
+  r.human_max = state.human_max;
+  r.torque = solver.torque();
+  r.gravity_torque = solver.gravity_torque();
+  r.torque_min = solver.torque_min();
+  r.torque_max = solver.torque_max();
+  r.motor_torque_bounded = solver.motor_torque_bounded();
+  r.rank = solver.rank();
+  r.prefer = solver.options().prefer;
+  return r;
+}
+
+std::string explain(const Solver& solver, const Cooperation& state, Status status, const FaultSet* fault,
+                    Strategy strategy) {
+  std::string where;
+  if (fault != nullptr) where = " (fault " + fault->to_string() + ", strategy " + to_string(strategy) + ")";
+  const ForceTask& task = solver.task();
+  switch (status) {
+    case Status::InfeasibleBeforeFault: {
+      std::string detail;
+      // The human outside the limit before the fault (set_state's check).
+      for (Eigen::Index i = 0; i < state.human_force.size() && detail.empty(); ++i) {
+        if (i >= state.human_min.size() || i >= state.human_max.size()) break;
+        const double h = state.human_force[i], lo = state.human_min[i], hi = state.human_max[i];
+        if (h < lo || h > hi) {
+          const Component c = task.components[static_cast<std::size_t>(i)];
+          detail = std::string("the pre-fault human force ") + to_string(c) + " = " + short_number(h) + " " +
+                   component_unit(c) + " is outside its limit [" + short_number(lo) + ", " + short_number(hi) + "]";
+        }
+      }
+      // The motor torque outside its limit before the fault (what the optimal strategy needs).
+      if (detail.empty() && solver.has_state()) {
+        const TaskJointVector& tau = solver.torque();
+        const TaskJointVector& g = solver.gravity_torque();
+        for (Eigen::Index i = 0; i < tau.size() && detail.empty(); ++i) {
+          const double motor = g[i] + tau[i];
+          const double lo = solver.torque_min()[i], hi = solver.torque_max()[i];
+          const double tol = 1e-9 * (1.0 + std::max(std::isfinite(lo) ? std::abs(lo) : 0.0, std::isfinite(hi) ? std::abs(hi) : 0.0));
+          if (motor < lo - tol || motor > hi + tol) {
+            const int joint = task.joints[static_cast<std::size_t>(i)];
+            const char* unit = joint_unit(solver.chain().joint(joint).type);
+            detail = "the pre-fault torque of joint " + std::to_string(joint + 1) + " (" +
+                     (solver.motor_torque_bounded() ? "G + tau = " : "tau = ") + short_number(motor) + " " + unit +
+                     ") is outside its limit [" + short_number(lo) + ", " + short_number(hi) + "] " + unit;
+            if (fault != nullptr) {
+              detail += "; the optimal strategy needs every motor torque within its limit before the fault";
+            }
+          }
+        }
+      }
+      if (detail.empty()) detail = "the state before the fault already breaks a limit";
+      return std::string(to_string(status)) + ": " + detail + where;
+    }
+    case Status::InvalidInput:
+      return std::string(to_string(status)) +
+             ": the solver rejected the input (a size, a value that is not finite, min > max, or a locked joint "
+             "outside the task's joints)" + where;
+    case Status::NoState:
+      return std::string(to_string(status)) + ": solve() ran before a successful set_state()" + where;
+    default:
+      return std::string(to_string(status)) + where;
+  }
+}
+
+Report run(const Scenario& scenario) {
+  Solver solver(scenario.chain, scenario.task, scenario.options);
+  const std::string prefix = scenario.source.empty() ? std::string{} : scenario.source + ": ";
+  const Status state_status = solver.set_state(scenario.state);
+  if (state_status < Status::Ok) {
+    throw SolveError(state_status, prefix + explain(solver, scenario.state, state_status));
+  }
+  Report report = make_report(solver, scenario.state, scenario.robot.name);
+  report.source = scenario.source;
+  report.warnings = scenario.warnings;
+  report.faults.reserve(scenario.faults.size());
+  for (const FaultSet& fault : scenario.faults) {
+    FaultReport f{fault, {}};
+    for (Strategy strategy : scenario.strategies) {
+      Result result;
+      const Status status = solver.solve(fault, strategy, result);
+      if (status < Status::Ok) {
+        throw SolveError(status, prefix + explain(solver, scenario.state, status, &fault, strategy));
+      }
+      f.results.push_back(result);
+    }
+    report.faults.push_back(std::move(f));
+  }
+  return report;
+}
+
+std::string to_json(const Report& report, int indent) { return report_json(report).dump(indent) + "\n"; }
+
+std::string to_json(const std::vector<Report>& reports, int indent) {
+  Json out = Json::array();
+  for (const Report& r : reports) out.push_back(report_json(r));
+  return out.dump(indent) + "\n";
+}
+
+std::string to_table(const Report& r) {
+  std::ostringstream out;
+  TextTable table(out);
+  const int m = static_cast<int>(r.task.components.size());
+  const int nt = static_cast<int>(r.task.joints.size());
+  std::string components, joints;
+  for (Component c : r.task.components) {
+    if (!components.empty()) components += ' ';
+    components += to_string(c);
+  }
+  for (int i = 0; i < nt; ++i) {
+    if (!joints.empty()) joints += ' ';
+    joints += joint_label(r, i);
+  }
+
+  out << "robot     " << r.robot << "\n";
+  if (!r.source.empty()) out << "scenario  " << r.source << "\n";
+  out << "task      " << components << " in the " << to_string(r.task.frame) << " frame, produced by joints "
+      << joints << " (rank " << r.rank << ")\n";
+  out << "limits    torque limits bound " << (r.motor_torque_bounded ? "the motor torque G + tau + U" : "tau + U")
+      << "; optimal prefers the " << to_string(r.prefer) << " to give way\n";
+  out << "jumps     dF = F~ - F (after minus before)\n";
+  for (const std::string& w : r.warnings) out << "warning   " << w << "\n";
+  out << "\n";
+
+  table.row("before the fault", component_headers(r));
+  table.row("  task force F", cells(r.task_force));
+  table.row("  manipulator force", cells(r.manipulator_force));
+  table.row("  human force", cells(r.human_force));
+  table.row("  human limit min", cells(r.human_min));
+  table.row("  human limit max", cells(r.human_max));
+  out << "\n";
+  table.row("", joint_headers(r));
+  table.row("  torque tau", cells(r.torque));
+  if (r.motor_torque_bounded) table.row("  gravity torque G", cells(r.gravity_torque));
+  table.row("  torque limit min", cells(r.torque_min));
+  table.row("  torque limit max", cells(r.torque_max));
+
+  for (const FaultReport& f : r.faults) {
+    out << "\n" << std::string(kLabelWidth + kColumnWidth * std::max(m, nt), '-') << "\n";
+    out << "fault: " << locked_text(f.faults);
+    if (!f.results.empty()) out << " (rank " << f.results.front().rank_after << " after the fault)";
+    out << "\n";
+    if (!f.results.empty()) {
+      table.row("", component_headers(r));
+      table.row("  jump at fault dF0", cells(f.results.front().jump_at_fault));
+    }
+    for (const Result& res : f.results) {
+      out << "\n  " << to_string(res.strategy) << ": " << status_name(res.status) << "\n";
+      table.row("", joint_headers(r));
+      table.row("    torque tau + U", cells(res.torque, res.locked));
+      table.row("    torque change U", cells(res.torque_change, res.locked));
+      table.row("    torque violation", yes_no(res.torque_violation, nt));
+      if (res.strategy == Strategy::Optimal) table.row("    torque at limit", yes_no(res.torque_active, nt, res.locked));
+      table.row("", component_headers(r));
+      table.row("    manipulator force", cells(res.manipulator_force));
+      table.row("    human force", cells(res.human_force));
+      table.row("    human change dh", cells(res.human_change));
+      table.row("    human saturated", yes_no(res.human_saturated, m));
+      if (res.strategy == Strategy::Optimal) table.row("    human at limit", yes_no(res.human_active, m));
+      table.row("    final jump dF", cells(res.final_jump));
+      out << "    final jump |dF| = " << fixed(res.final_jump_norm) << " " << norm_unit(r);
+      if (res.strategy == Strategy::Optimal) {
+        out << "   (" << res.iterations << " iterations, torque bound: "
+            << (res.motor_torque_bounded ? "motor" : "task") << ")";
+      }
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::vector<std::string> csv_columns(const Report& r) {
+  std::vector<std::string> columns = {"fault", "strategy", "status", "rank", "final_jump_norm"};
+  const char* component_fields[] = {"jump_at_fault", "manipulator_force", "human_force", "human_change",
+                                    "final_jump",    "human_saturated",   "human_active"};
+  for (const char* field : component_fields) {
+    for (Component c : r.task.components) columns.push_back(std::string(field) + "_" + to_string(c));
+  }
+  const char* joint_fields[] = {"torque", "torque_change", "torque_violation", "torque_active"};
+  for (const char* field : joint_fields) {
+    for (int j : r.task.joints) columns.push_back(std::string(field) + "_j" + std::to_string(j + 1));
+  }
+  columns.push_back("iterations");
+  columns.push_back("torque_bound");
+  return columns;
+}
+
+std::string to_csv(const Report& r) {
+  std::ostringstream out;
+  const std::vector<std::string> columns = csv_columns(r);
+  for (std::size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
+  out << "\n";
+  const int m = static_cast<int>(r.task.components.size());
+  const int nt = static_cast<int>(r.task.joints.size());
+  for (const FaultReport& f : r.faults) {
+    std::string fault;
+    for (int j : f.faults.joints()) {
+      if (!fault.empty()) fault += ' ';
+      fault += std::to_string(j + 1);
+    }
+    for (const Result& res : f.results) {
+      const bool optimal = res.strategy == Strategy::Optimal;
+      std::vector<std::string> row = {fault, to_string(res.strategy), status_name(res.status),
+                                      std::to_string(res.rank_after), exact_number(res.final_jump_norm)};
+      for (const TaskVector* v : {&res.jump_at_fault, &res.manipulator_force, &res.human_force, &res.human_change,
+                                  &res.final_jump}) {
+        for (int i = 0; i < m; ++i) row.push_back(exact_number((*v)[i]));
+      }
+      for (int i = 0; i < m; ++i) row.push_back(csv_bool(bit(res.human_saturated, i)));
+      for (int i = 0; i < m; ++i) row.push_back(optimal ? csv_bool(bit(res.human_active, i)) : std::string{});
+      for (int i = 0; i < nt; ++i) row.push_back(bit(res.locked, i) ? std::string{} : exact_number(res.torque[i]));
+      for (int i = 0; i < nt; ++i) row.push_back(bit(res.locked, i) ? std::string{} : exact_number(res.torque_change[i]));
+      for (int i = 0; i < nt; ++i) row.push_back(csv_bool(bit(res.torque_violation, i)));
+      for (int i = 0; i < nt; ++i) row.push_back(optimal ? csv_bool(bit(res.torque_active, i)) : std::string{});
+      row.push_back(optimal ? std::to_string(res.iterations) : std::string{});
+      row.push_back(res.motor_torque_bounded ? "motor" : "task");
+      for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << row[i];
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace ftforce::report

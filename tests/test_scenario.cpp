@@ -1,0 +1,692 @@
+// test_scenario.cpp — the scenario file (src/scenario.cpp), the reports (src/report.cpp)
+// and `ftforce solve` (apps/ftforce/cmd_solve.cpp): the paper's two cases parse into
+// exactly paper::case_one()/case_two(); the CLI reproduces Table 7; every kind of bad
+// scenario is one ScenarioError naming the line and the key; the CLI's error contract.
+#include "ftforce/paper.hpp"
+#include "ftforce/report.hpp"
+#include "ftforce/robots.hpp"
+#include "ftforce/scenario.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace ftforce {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSource = FTFORCE_SOURCE_DIR;
+const std::string kExamples = kSource + "/examples/scenarios";
+
+// ---- helpers -----------------------------------------------------------------------------------
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+fs::path scenario_scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("ftforce_test_scenario_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct CliRun {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs the CLI (no shell), stdout and stderr captured through files.
+CliRun run_ftforce(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const fs::path dir = scenario_scratch("run" + std::to_string(counter++));
+  const fs::path out_path = dir / "stdout", err_path = dir / "stderr";
+  std::vector<std::string> strings = {FTFORCE_CLI};
+  strings.insert(strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& s : strings) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int out_fd = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    const int err_fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0) ::_exit(127);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  CliRun run;
+  int status = 0;
+  if (pid > 0 && ::waitpid(pid, &status, 0) == pid && WIFEXITED(status)) run.status = WEXITSTATUS(status);
+  run.out = slurp(out_path);
+  run.err = slurp(err_path);
+  fs::remove_all(dir);
+  return run;
+}
+
+int count_lines(const std::string& text) {
+  int lines = 0;
+  for (char c : text) lines += c == '\n' ? 1 : 0;
+  if (!text.empty() && text.back() != '\n') ++lines;
+  return lines;
+}
+
+// The Case II scenario as inline text; line numbers are used by the error tests.
+const std::string kBase =
+    "robot: puma560\n"                  // 1
+    "angle_unit: deg\n"                 // 2
+    "q: [25, 60, 10, 0, 0, 0]\n"        // 3
+    "task:\n"                           // 4
+    "  frame: tool\n"                   // 5
+    "  components: [fx, fy, fz]\n"      // 6
+    "  joints: [1, 2, 3]\n"             // 7
+    "manipulator:\n"                    // 8
+    "  force: [45, 70, 5]\n"            // 9
+    "human:\n"                          // 10
+    "  force: [5, 10, 5]\n"             // 11
+    "  limit: [20, 20, 20]\n"           // 12
+    "faults:\n"                         // 13
+    "  - [2]\n";                        // 14
+
+// kBase with one exact piece of text replaced (the piece must occur once).
+std::string edit(const std::string& from, const std::string& to, const std::string& base = kBase) {
+  const std::size_t at = base.find(from);
+  if (at == std::string::npos || base.find(from, at + 1) != std::string::npos) {
+    ADD_FAILURE() << "edit: '" << from << "' must occur exactly once";
+    return base;
+  }
+  return base.substr(0, at) + to + base.substr(at + from.size());
+}
+
+Scenario parse(const std::string& yaml, const std::string& base_dir = kExamples) {
+  return load_scenario_string(yaml, "case.yaml", base_dir);
+}
+
+// ---- the paper's two scenarios -----------------------------------------------------------
+
+void expect_same_vector(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
+                        const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (Eigen::Index i = 0; i < a.size(); ++i) EXPECT_DOUBLE_EQ(a[i], b[i]) << what << "[" << i << "]";
+}
+
+void expect_case(const Scenario& s, const paper::CaseStudy& c) {
+  EXPECT_EQ(s.chain.name(), c.chain.name());
+  EXPECT_EQ(s.chain.dof(), c.chain.dof());
+  const ForceTask expected_task = resolve_task(c.chain, c.task);
+  EXPECT_EQ(s.task.frame, expected_task.frame);
+  EXPECT_EQ(s.task.components, expected_task.components);
+  EXPECT_EQ(s.task.joints, expected_task.joints);
+  EXPECT_DOUBLE_EQ(s.task.rank_tolerance, expected_task.rank_tolerance);
+  expect_same_vector(s.state.q, c.state.q, "q");
+  expect_same_vector(s.state.torque, c.state.torque, "torque");
+  expect_same_vector(s.state.manipulator_force, c.state.manipulator_force, "manipulator_force");
+  expect_same_vector(s.state.human_force, c.state.human_force, "human_force");
+  expect_same_vector(s.state.human_min, c.state.human_min, "human_min");
+  expect_same_vector(s.state.human_max, c.state.human_max, "human_max");
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_EQ(s.faults.front(), c.faults);
+  EXPECT_EQ(s.strategies, (std::vector<Strategy>{Strategy::RobotFirst, Strategy::HumanFirst, Strategy::Optimal}));
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(ScenarioPaper, CaseOneParsesIntoThePapersCase) {
+  const Scenario s = load_scenario_file(kExamples + "/paper_case1.yaml");
+  EXPECT_EQ(s.robot.kind, RobotSource::Kind::BuiltIn);
+  EXPECT_EQ(s.robot.name, "planar3");
+  EXPECT_EQ(s.angle_unit, AngleUnit::Degree);
+  expect_case(s, paper::case_one());
+  EXPECT_FALSE(s.options.gravity);  // planar3 has no inertials
+}
+
+TEST(ScenarioPaper, CaseTwoParsesIntoThePapersCase) {
+  const Scenario s = load_scenario_file(kExamples + "/paper_case2.yaml");
+  EXPECT_EQ(s.robot.name, "puma560");
+  expect_case(s, paper::case_two());
+  EXPECT_TRUE(s.options.gravity);
+  EXPECT_EQ(s.options.prefer, Prefer::Robot);
+}
+
+TEST(ScenarioPaper, CaseOneRunReproducesTables3And4) {
+  const report::Report r = report::run(load_scenario_file(kExamples + "/paper_case1.yaml"));
+  ASSERT_EQ(r.faults.size(), 1u);
+  ASSERT_EQ(r.faults[0].results.size(), 3u);
+  const Result& robot_first = r.faults[0].results[0];
+  const Result& human_first = r.faults[0].results[1];
+  // Table 3 torques [48.74, Locked, 89.32]; Table 4 [34.89, Locked, 71.26] and human [20, 20, 0].
+  EXPECT_NEAR(robot_first.torque[0], 48.74, 0.01);
+  EXPECT_NEAR(robot_first.torque[2], 89.32, 0.01);
+  EXPECT_NEAR(robot_first.final_jump_norm, 0.0, 1e-9);
+  EXPECT_NEAR(human_first.torque[0], 34.89, 0.01);
+  EXPECT_NEAR(human_first.torque[2], 71.26, 0.01);
+  EXPECT_NEAR(human_first.human_force[0], 20.0, 1e-9);
+  EXPECT_NEAR(human_first.human_force[1], 20.0, 1e-9);
+}
+
+TEST(ScenarioCli, PaperCaseTwoJsonMatchesTable7) {
+  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case2.yaml", "--format", "json"});
+  ASSERT_EQ(run.status, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["robot"], "puma560");
+  EXPECT_EQ(j["frame"], "tool");
+  EXPECT_EQ(j["components"], nlohmann::json({"fx", "fy", "fz"}));
+  EXPECT_EQ(j["joints"], nlohmann::json({1, 2, 3}));
+  EXPECT_EQ(j["rank"], 3);
+  EXPECT_NEAR(j["torque"][0].get<double>(), -11.1997, 1e-4);
+  EXPECT_NEAR(j["torque"][1].get<double>(), -13.8291, 1e-4);
+  EXPECT_NEAR(j["torque"][2].get<double>(), -19.3295, 1e-4);
+  EXPECT_NEAR(j["task_force"][0].get<double>(), 50.0, 1e-9);
+  ASSERT_EQ(j["faults"].size(), 1u);
+  const nlohmann::json& fault = j["faults"][0];
+  EXPECT_EQ(fault["locked"], nlohmann::json({2}));
+  EXPECT_EQ(fault["rank"], 2);
+  EXPECT_NEAR(fault["jump_at_fault"][0].get<double>(), 1.516, 1e-3);
+  EXPECT_NEAR(fault["jump_at_fault"][1].get<double>(), -24.437, 1e-3);
+  EXPECT_NEAR(fault["jump_at_fault"][2].get<double>(), 32.253, 1e-3);
+  const nlohmann::json& rf = fault["strategies"]["robot_first"];
+  EXPECT_NEAR(rf["final_jump_norm"].get<double>(), 0.1446, 1e-4);
+  ASSERT_EQ(rf["torque"].size(), 3u);
+  EXPECT_NEAR(rf["torque"][0].get<double>(), -14.643, 1e-3);
+  EXPECT_TRUE(rf["torque"][1].is_null());
+  EXPECT_NEAR(rf["torque"][2].get<double>(), -12.406, 1e-3);
+  EXPECT_EQ(rf["status"], "degraded");
+  EXPECT_EQ(rf["human_saturated"], nlohmann::json({true, false, false}));
+  EXPECT_EQ(rf["torque_violation"], nlohmann::json({false, false, false}));
+  for (const char* key : {"manipulator_force", "human_force", "final_jump"}) EXPECT_EQ(rf[key].size(), 3u) << key;
+  const nlohmann::json& opt = fault["strategies"]["optimal"];
+  EXPECT_TRUE(opt.contains("active"));
+  EXPECT_EQ(opt["active"]["human"].size(), 3u);
+  EXPECT_EQ(opt["active"]["joints"].size(), 3u);
+  EXPECT_TRUE(opt["iterations"].is_number_integer());
+  EXPECT_EQ(opt["torque_bound"], "motor");
+  EXPECT_LT(opt["final_jump_norm"].get<double>(), 1e-9);
+  EXPECT_FALSE(rf.contains("active"));
+}
+
+TEST(ScenarioCli, JsonHasFullDoublePrecision) {
+  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case2.yaml", "--format", "json"});
+  ASSERT_EQ(run.status, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  const report::Report r = report::run(load_scenario_file(kExamples + "/paper_case2.yaml"));
+  EXPECT_EQ(j["torque"][0].get<double>(), r.torque[0]);  // bit for bit
+  EXPECT_EQ(j["faults"][0]["strategies"]["robot_first"]["final_jump_norm"].get<double>(),
+            r.faults[0].results[0].final_jump_norm);
+}
+
+TEST(ScenarioCli, TableShowsLockedJointsUnitsAndFinalJump) {
+  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case2.yaml"});
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("locked"), std::string::npos);
+  EXPECT_NE(run.out.find("fx (N)"), std::string::npos);
+  EXPECT_NE(run.out.find("joint 1 (N m)"), std::string::npos);
+  EXPECT_NE(run.out.find("final jump |dF| = 0.1446 N"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("robot_first: degraded"), std::string::npos);
+  EXPECT_EQ(run.err, "");
+}
+
+TEST(ScenarioCli, CsvHasTheHeaderAndOneRowPerFaultAndStrategy) {
+  const std::string path = kExamples + "/inline_dh_arm.yaml";
+  const Scenario s = load_scenario_file(path);
+  const CliRun run = run_ftforce({"solve", path, "--format", "csv"});
+  ASSERT_EQ(run.status, 0) << run.err;
+  std::istringstream lines(run.out);
+  std::string header;
+  std::getline(lines, header);
+  const report::Report r = report::run(s);
+  std::string expected;
+  for (const std::string& column : report::csv_columns(r)) expected += (expected.empty() ? "" : ",") + column;
+  EXPECT_EQ(header, expected);
+  EXPECT_EQ(header.rfind("fault,strategy,status,rank,final_jump_norm,", 0), 0u) << header;
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), s.faults.size() * s.strategies.size());
+  ASSERT_EQ(rows.size(), 9u);
+  const std::size_t columns = report::csv_columns(r).size();
+  for (const std::string& row : rows) {
+    EXPECT_EQ(static_cast<std::size_t>(std::count(row.begin(), row.end(), ',')) + 1, columns) << row;
+  }
+  EXPECT_EQ(rows[0].rfind("2,robot_first,", 0), 0u) << rows[0];
+  EXPECT_EQ(rows[8].rfind("2 3,optimal,", 0), 0u) << rows[8];
+}
+
+TEST(ScenarioCli, OutputWritesTheFileAndNothingToStdout) {
+  const fs::path dir = scenario_scratch("output_ok");
+  const fs::path out = dir / "result.json";
+  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case1.yaml", "--format", "json", "--output", out.string()});
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out, "");
+  const nlohmann::json j = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(j["robot"], "planar3");
+  fs::remove_all(dir);
+}
+
+// ---- bad scenarios -------------------------------------------------------------------------------
+
+struct BadScenario {
+  const char* name;
+  std::string yaml;
+  int line;                      // expected line, 0 = none in the message
+  std::string key;               // expected key path, "" = none
+  std::vector<std::string> says; // further text the message must contain
+};
+
+void PrintTo(const BadScenario& c, std::ostream* os) { *os << c.name; }
+
+std::vector<BadScenario> bad_scenarios() {
+  return {
+      {"MalformedYaml", edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5\n"), 10, "", {"malformed YAML"}},
+      {"BadIndentation", edit("  frame: tool\n", "  frame: tool\n   components: [fx]\n"), 6, "", {"malformed YAML"}},
+      {"MissingRobot", edit("robot: puma560\n", ""), 0, "robot", {"missing required key"}},
+      {"MissingAngleUnit", edit("angle_unit: deg\n", ""), 0, "angle_unit", {"missing required key", "deg or rad"}},
+      {"MissingQ", edit("q: [25, 60, 10, 0, 0, 0]\n", ""), 0, "q", {"missing required key"}},
+      {"MissingManipulator", edit("manipulator:\n  force: [45, 70, 5]\n", ""), 0, "manipulator", {"missing required key"}},
+      {"MissingHuman", edit("human:\n  force: [5, 10, 5]\n  limit: [20, 20, 20]\n", ""), 0, "human", {"missing required key"}},
+      {"MissingFaults", edit("faults:\n  - [2]\n", ""), 0, "faults", {"missing required key"}},
+      {"MissingHumanLimit", edit("  limit: [20, 20, 20]\n", ""), 10, "human.limit", {"missing required key"}},
+      {"UnknownTopLevelKey", edit("robot: puma560\n", "robt: puma560\n"), 1, "robt", {"unknown key 'robt'", "did you mean 'robot'"}},
+      {"UnknownNestedKey", edit("  limit: [20, 20, 20]\n", "  limt: [20, 20, 20]\n"), 12, "human.limt",
+       {"unknown key 'human.limt' (did you mean 'limit'?)"}},
+      {"UnknownKeyWithoutNearMatch", edit("  frame: tool\n", "  frame: tool\n  zzzzzz: 1\n"), 6, "task.zzzzzz",
+       {"valid keys under task: frame, components, joints"}},
+      {"DuplicateKey", edit("  force: [5, 10, 5]\n", "  force: [5, 10, 5]\n  force: [5, 10, 5]\n"), 12, "human.force",
+       {"given twice"}},
+      {"StringWhereNumber", edit("q: [25, 60, 10, 0, 0, 0]", "q: [25, sixty, 10, 0, 0, 0]"), 3, "q[1]",
+       {"expected a number", "'sixty'"}},
+      {"QuotedNumber", edit("  force: [5, 10, 5]", "  force: ['5', 10, 5]"), 11, "human.force[0]", {"quoted string"}},
+      {"MapWhereList", edit("q: [25, 60, 10, 0, 0, 0]", "q: {a: 1}"), 3, "q", {"expected a list", "got a map"}},
+      {"ListWhereMap", edit("human:\n  force: [5, 10, 5]\n  limit: [20, 20, 20]\n", "human: [5, 10, 5]\n"), 10, "human",
+       {"expected a map", "got a list"}},
+      {"QWrongLength", edit("q: [25, 60, 10, 0, 0, 0]", "q: [25, 60, 10]"), 3, "q", {"needs 6 values", "got 3"}},
+      {"ForceWrongLength", edit("  force: [45, 70, 5]", "  force: [45, 70]"), 9, "manipulator.force",
+       {"needs 3 values", "task.components"}},
+      {"TorqueWrongLength", edit("  force: [45, 70, 5]", "  torque: [1, 2, 3, 4]"), 9, "manipulator.torque",
+       {"needs 3 values", "task.joints [1, 2, 3]"}},
+      {"LimitWrongLength", edit("  limit: [20, 20, 20]", "  limit: [20, 20]"), 12, "human.limit", {"needs 3 values"}},
+      {"JointOutOfRange", edit("  joints: [1, 2, 3]", "  joints: [1, 2, 9]"), 7, "task.joints[2]",
+       {"joint 9 is out of range 1..6"}},
+      {"JointZero", edit("  - [2]", "  - [0]"), 14, "faults[0][0]", {"joint 0 is out of range 1..6"}},
+      {"JointNamedTwice", edit("  joints: [1, 2, 3]", "  joints: [1, 2, 2]"), 7, "task.joints[2]", {"named twice"}},
+      {"JointNamedTwiceByName", edit("  joints: [1, 2, 3]", "  joints: [1, joint2, 2]"), 7, "task.joints[2]",
+       {"named twice"}},
+      {"JointsNotIncreasing", edit("  joints: [1, 2, 3]", "  joints: [2, 1, 3]"), 7, "task.joints[1]", {"increasing order"}},
+      {"UnknownJointName", edit("  - [2]", "  - [elbow]"), 14, "faults[0][0]", {"no joint 'elbow'", "puma560"}},
+      {"LockedJointOutsideTask", edit("  - [2]", "  - [5]"), 14, "faults[0][0]",
+       {"joint 5 is not one of task.joints [1, 2, 3]"}},
+      {"FaultJointTwice", edit("  - [2]", "  - [2, 2]"), 14, "faults[0][1]", {"joint 2 is named twice"}},
+      {"FaultNotAList", edit("faults:\n  - [2]\n", "faults: [2]\n"), 13, "faults[0]", {"expected a list of the joints"}},
+      {"FaultSetEmpty", edit("  - [2]", "  - []"), 14, "faults[0]", {"empty"}},
+      {"FaultSetRepeated", edit("  - [2]", "  - [2]\n  - [joint2]"), 15, "faults[1]", {"same joints {2} as faults[0]"}},
+      {"EmptyFaultsList", edit("faults:\n  - [2]\n", "faults: []\n"), 13, "faults", {"the list is empty"}},
+      {"FaultsWrongWord", edit("faults:\n  - [2]\n", "faults: some\n"), 13, "faults", {"or the word all"}},
+      {"NegativeSymmetricLimit", edit("  limit: [20, 20, 20]", "  limit: [20, -5, 20]"), 12, "human.limit[1]",
+       {"must be >= 0", "-5"}},
+      {"MinGreaterThanMax", edit("  limit: [20, 20, 20]", "  limit: {min: [-20, 30, -20], max: [20, 20, 20]}"), 12,
+       "human.limit", {"fy: min 30 is greater than max 20"}},
+      {"NaN", edit("  force: [5, 10, 5]", "  force: [.nan, 10, 5]"), 11, "human.force[0]", {".nan"}},
+      {"Infinity", edit("  force: [45, 70, 5]", "  force: [45, .inf, 5]"), 9, "manipulator.force[1]",
+       {"must be a finite number", ".inf"}},
+      {"InfiniteQ", edit("q: [25, 60, 10, 0, 0, 0]", "q: [25, 60, -.inf, 0, 0, 0]"), 3, "q[2]", {"finite"}},
+      {"UnknownRobot", edit("robot: puma560", "robot: puma650"), 1, "robot",
+       {"unknown robot 'puma650'", "did you mean 'puma560'", "planar3, puma560, ur5e, panda, iiwa14"}},
+      {"UnknownStrategy", kBase + "strategies: [robot_first, optimum]\n", 15, "strategies[1]",
+       {"unknown strategy 'optimum'", "did you mean 'optimal'"}},
+      {"StrategyTwice", kBase + "strategies: [optimal, optimal]\n", 15, "strategies[1]", {"named twice"}},
+      {"EmptyStrategies", kBase + "strategies: []\n", 15, "strategies", {"empty"}},
+      {"UnknownFrame", edit("  frame: tool", "  frame: world"), 5, "task.frame", {"unknown frame 'world'", "tool, base"}},
+      {"UnknownComponent", edit("  components: [fx, fy, fz]", "  components: [fx, fy, fq]"), 6, "task.components[2]",
+       {"unknown component 'fq'"}},
+      {"ComponentsOutOfOrder", edit("  components: [fx, fy, fz]", "  components: [fy, fx, fz]"), 6,
+       "task.components[1]", {"order fx fy fz mx my mz"}},
+      {"UnknownAngleUnit", edit("angle_unit: deg", "angle_unit: degrees"), 2, "angle_unit",
+       {"unknown angle unit 'degrees'", "did you mean 'deg'"}},
+      {"UnknownPrefer", kBase + "prefer: machine\n", 15, "prefer", {"unknown prefer value 'machine'"}},
+      {"GravityNotBoolean", kBase + "gravity: 'yes'\n", 15, "gravity", {"expected true or false"}},
+      {"GravityWithoutMasses",
+       "robot: planar3\nangle_unit: deg\nq: [25, 90, 80]\nmanipulator: {force: [45, 70, 0]}\n"
+       "human: {force: [5, 10, 0], limit: [20, 20, 0]}\nfaults: [[2]]\ngravity: true\n",
+       7, "gravity", {"needs the link masses", "planar3"}},
+      {"BothForceAndTorque", edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque: [1, 2, 3]\n"), 10,
+       "manipulator.torque", {"exactly one of manipulator.force and manipulator.torque"}},
+      {"NeitherForceNorTorque", edit("manipulator:\n  force: [45, 70, 5]\n", "manipulator:\n  torque_limit: none\n"), 8,
+       "manipulator.force", {"exactly one of manipulator.force"}},
+      {"TorqueLimitMinAboveMax",
+       edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque_limit: {min: [-10, 5, -10], max: [10, 1, 10]}\n"),
+       10, "manipulator.torque_limit", {"joint 2: min 5 is greater than max 1"}},
+      {"TorqueLimitWrongWord", edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque_limit: off\n"), 10,
+       "manipulator.torque_limit", {"or none"}},
+      {"TwoDocuments", kBase + "---\nrobot: planar3\n", 16, "", {"2 YAML documents"}},
+      {"EmptyDocument", "# nothing here\n", 0, "", {"the scenario is empty"}},
+      {"TopLevelNotAMap", "- robot\n- q\n", 1, "", {"expected a map"}},
+      {"InlineUnknownConvention",
+       edit("robot: puma560\n",
+            "robot:\n  convention: craig\n  joints:\n    - {type: revolute, a: 0, alpha: 0, d: 0}\n"),
+       2, "robot.convention", {"unknown DH convention 'craig'", "standard, modified"}},
+      {"InlineMissingConvention",
+       edit("robot: puma560\n", "robot:\n  joints:\n    - {type: revolute, a: 0, alpha: 0, d: 0}\n"), 1,
+       "robot.convention", {"missing required key"}},
+      {"InlinePrismaticWithD",
+       edit("robot: puma560\n",
+            "robot:\n  convention: standard\n  joints:\n    - {type: prismatic, a: 0, alpha: 0, d: 0.2}\n"),
+       4, "robot.joints[0].d", {"prismatic joint's d is its variable"}},
+      {"InlineUnknownJointKey",
+       edit("robot: puma560\n",
+            "robot:\n  convention: standard\n  joints:\n    - {type: revolute, a: 0, alpha: 0, d: 0, lenght: 1}\n"),
+       4, "robot.joints[0].lenght", {"unknown key"}},
+      {"InlineNegativeTorqueLimit",
+       edit("robot: puma560\n",
+            "robot:\n  convention: standard\n  joints:\n    - {type: revolute, a: 0.5, alpha: 0, d: 0, torque_limit: -3}\n"),
+       4, "robot.joints[0].torque_limit", {"must be >= 0"}},
+      {"InlineSomeMasses",
+       "robot:\n  convention: standard\n  joints:\n    - {type: revolute, a: 0.5, alpha: 0, d: 0, mass: 1}\n"
+       "    - {type: revolute, a: 0.4, alpha: 0, d: 0}\n"
+       "angle_unit: deg\nq: [10, 20]\nmanipulator: {force: [1, 1, 0]}\nhuman: {force: [0, 0, 0], limit: [5, 5, 0]}\n"
+       "faults: [[1]]\n",
+       5, "robot.joints[1]", {"no mass while others have one"}},
+      {"InlineJointNameTwice",
+       "robot:\n  convention: standard\n  joints:\n    - {name: a, type: revolute, a: 0.5, alpha: 0, d: 0}\n"
+       "    - {name: a, type: revolute, a: 0.4, alpha: 0, d: 0}\n"
+       "angle_unit: deg\nq: [10, 20]\nmanipulator: {force: [1, 1, 0]}\nhuman: {force: [0, 0, 0], limit: [5, 5, 0]}\n"
+       "faults: [[1]]\n",
+       5, "robot.joints[1]", {"'a' is already used by joint 1"}},
+      {"UrdfFileMissing", edit("robot: puma560\n", "robot: {urdf: no_such_robot.urdf}\n"), 1, "robot.urdf",
+       {"no_such_robot.urdf"}},
+  };
+}
+
+class ScenarioBad : public testing::TestWithParam<BadScenario> {};
+
+TEST_P(ScenarioBad, NamesTheLineAndTheKey) {
+  const BadScenario& c = GetParam();
+  try {
+    (void)parse(c.yaml);
+    FAIL() << c.name << ": no error for\n" << c.yaml;
+  } catch (const ScenarioError& e) {
+    const std::string message = e.what();
+    SCOPED_TRACE(message);
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line";
+    std::string prefix = "case.yaml";
+    if (c.line > 0) prefix += ":" + std::to_string(c.line);
+    prefix += ": ";
+    if (!c.key.empty()) prefix += c.key + ": ";
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << "expected the prefix '" << prefix << "'";
+    EXPECT_EQ(e.line(), c.line);
+    EXPECT_EQ(e.key(), c.key);
+    EXPECT_EQ(e.source(), "case.yaml");
+    for (const std::string& text : c.says) EXPECT_NE(message.find(text), std::string::npos) << "should say: " << text;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenario, ScenarioBad, testing::ValuesIn(bad_scenarios()),
+                         [](const testing::TestParamInfo<BadScenario>& info) { return std::string(info.param.name); });
+
+TEST(ScenarioBadFile, UnreadableFileIsAScenarioError) {
+  const std::string path = "/nonexistent/dir/case.yaml";
+  try {
+    (void)load_scenario_file(path);
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot read the scenario", 0), 0u) << e.what();
+  }
+  try {
+    (void)load_scenario_file(kExamples);
+    FAIL() << "no error for a directory";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScenarioBadFile, LineNumbersCountFromTheFileStart) {
+  const fs::path dir = scenario_scratch("lines");
+  const fs::path path = dir / "case2.yaml";
+  std::ofstream(path) << edit("  joints: [1, 2, 3]", "  joints: [1, 2, 9]");
+  try {
+    (void)load_scenario_file(path.string());
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()), path.string() + ":7: task.joints[2]: joint 9 is out of range 1..6");
+  }
+  fs::remove_all(dir);
+}
+
+// ---- the CLI on bad input ----------------------------------------------------------------------
+
+TEST(ScenarioCli, BadScenarioExitsTwoWithOneLineAndNoOutput) {
+  const fs::path dir = scenario_scratch("bad_cli");
+  const fs::path scenario = dir / "bad.yaml";
+  std::ofstream(scenario) << edit("  limit: [20, 20, 20]\n", "  limt: [20, 20, 20]\n");
+  const fs::path out = dir / "result.json";
+  for (const bool to_file : {false, true}) {
+    std::vector<std::string> args = {"solve", scenario.string(), "--format", "json"};
+    if (to_file) args.insert(args.end(), {"--output", out.string()});
+    const CliRun run = run_ftforce(args);
+    EXPECT_EQ(run.status, 2);
+    EXPECT_EQ(run.out, "");
+    EXPECT_EQ(count_lines(run.err), 1) << run.err;
+    EXPECT_NE(run.err.find(scenario.string() + ":12: human.limt: unknown key"), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // Nothing else (no temporary file) is left in the folder either.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioCli, InfeasibleBeforeFaultExitsTwoNamingTheComponent) {
+  const fs::path dir = scenario_scratch("infeasible_cli");
+  const fs::path scenario = dir / "infeasible.yaml";
+  std::ofstream(scenario) << edit("  force: [5, 10, 5]", "  force: [5, 25, 5]");
+  const fs::path out = dir / "result.csv";
+  const CliRun run = run_ftforce({"solve", scenario.string(), "--format", "csv", "--output", out.string()});
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.out, "");
+  EXPECT_EQ(count_lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find("infeasible_before_fault: the pre-fault human force fy = 25 N is outside its limit [-20, 20]"),
+            std::string::npos)
+      << run.err;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioCli, MissingScenarioFileExitsTwo) {
+  const CliRun run = run_ftforce({"solve", "/nonexistent/scenario.yaml"});
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.out, "");
+  EXPECT_EQ(count_lines(run.err), 1) << run.err;
+  EXPECT_NE(run.err.find("/nonexistent/scenario.yaml: cannot read the scenario"), std::string::npos) << run.err;
+}
+
+TEST(ScenarioCli, UnknownFormatExitsTwo) {
+  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case1.yaml", "--format", "xml"});
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.out, "");
+  EXPECT_EQ(count_lines(run.err), 1) << run.err;
+}
+
+// ---- the solver's negative statuses, explained -------------------------------------------------
+
+TEST(ScenarioRun, PrefaultTorqueBeyondItsLimitNamesTheJoint) {
+  // The optimal strategy needs the motor torque within its limits before the fault.
+  const std::string yaml = edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque_limit: [100, 3, 100]\n") +
+                           "strategies: [robot_first, optimal]\n";
+  const Scenario s = parse(yaml);
+  try {
+    (void)report::run(s);
+    FAIL() << "no error";
+  } catch (const report::SolveError& e) {
+    EXPECT_EQ(e.status(), Status::InfeasibleBeforeFault);
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("case.yaml: infeasible_before_fault: the pre-fault torque of joint 2 (G + tau = ", 0), 0u)
+        << message;
+    EXPECT_NE(message.find("is outside its limit [-3, 3] N m"), std::string::npos) << message;
+    EXPECT_NE(message.find("strategy optimal"), std::string::npos) << message;
+  }
+  // The paper's strategies only report the violation.
+  const report::Report r = report::run(parse(edit("  force: [45, 70, 5]\n",
+                                                  "  force: [45, 70, 5]\n  torque_limit: [100, 3, 100]\n") +
+                                             "strategies: [robot_first]\n"));
+  EXPECT_EQ(r.faults[0].results[0].status, Status::Degraded);
+  EXPECT_EQ(r.faults[0].results[0].torque_violation, 0b010u);  // the locked joint 2 keeps G + tau = -4.257
+}
+
+// ---- what parses -----------------------------------------------------------------------------------
+
+TEST(ScenarioParse, TaskDefaultsToToolFrameForcesAllJoints) {
+  const Scenario s = parse(
+      "robot: planar3\nangle_unit: rad\nq: [0.1, 0.2, 0.3]\nmanipulator: {force: [1, 2, 0]}\n"
+      "human: {force: [0, 0, 0], limit: {min: [-1, -1, 0], max: [1, 1, 0]}}\nfaults: all\n");
+  EXPECT_EQ(s.task.frame, Frame::Tool);
+  EXPECT_EQ(s.task.components, ForceTask::forces());
+  EXPECT_EQ(s.task.joints, (std::vector<int>{0, 1, 2}));
+  EXPECT_TRUE(s.all_single_faults);
+  EXPECT_EQ(s.faults, (std::vector<FaultSet>{FaultSet{0}, FaultSet{1}, FaultSet{2}}));
+  EXPECT_EQ(s.strategies.size(), 3u);
+  EXPECT_EQ(s.options.prefer, Prefer::Robot);
+  EXPECT_DOUBLE_EQ(s.state.q[1], 0.2);
+}
+
+TEST(ScenarioParse, TorqueInputLimitsAndNamedJoints) {
+  const Scenario s = parse(edit("manipulator:\n  force: [45, 70, 5]\n",
+                                "manipulator:\n  torque: [-11.2, -13.83, -19.33]\n"
+                                "  torque_limit: {min: [-50, -60, -.inf], max: [50, 60, .inf]}\n",
+                                edit("  - [2]", "  - [joint2]\n  - [1, joint3]")) +
+                           "strategies: [optimal]\nprefer: human\ngravity: false\n");
+  ASSERT_EQ(s.state.torque.size(), 3);
+  EXPECT_DOUBLE_EQ(s.state.torque[1], -13.83);
+  EXPECT_EQ(s.state.manipulator_force.size(), 0);
+  EXPECT_DOUBLE_EQ(s.options.torque_min[1], -60);
+  EXPECT_TRUE(std::isinf(s.options.torque_max[2]));
+  EXPECT_EQ(s.faults, (std::vector<FaultSet>{FaultSet{1}, FaultSet{0, 2}}));
+  EXPECT_EQ(s.strategies, std::vector<Strategy>{Strategy::Optimal});
+  EXPECT_EQ(s.options.prefer, Prefer::Human);
+  EXPECT_FALSE(s.options.gravity);
+  const report::Report r = report::run(s);
+  ASSERT_EQ(r.faults.size(), 2u);
+}
+
+TEST(ScenarioParse, TorqueLimitNoneAndHumanLimitNone) {
+  const Scenario s = parse(edit("  limit: [20, 20, 20]", "  limit: none",
+                                edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque_limit: none\n")));
+  EXPECT_TRUE(s.options.no_torque_limits);
+  EXPECT_TRUE(std::isinf(s.state.human_max[0]) && s.state.human_max[0] > 0);
+  EXPECT_TRUE(std::isinf(s.state.human_min[2]) && s.state.human_min[2] < 0);
+}
+
+TEST(ScenarioParse, PreferWithoutOptimalWarns) {
+  const Scenario s = parse(kBase + "strategies: [robot_first]\nprefer: human\n");
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("prefer"), std::string::npos);
+}
+
+TEST(ScenarioParse, QOutsideTheJointRangeWarns) {
+  const Scenario s = parse(edit("q: [25, 60, 10, 0, 0, 0]", "q: [25, 260, 10, 0, 0, 0]"));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_EQ(s.warnings[0].rfind("q[1]: 260 deg is outside the range of joint 2 [-45, 225] deg", 0), 0u) << s.warnings[0];
+}
+
+TEST(ScenarioParse, InlineModifiedDhArm) {
+  const Scenario s = load_scenario_file(kExamples + "/inline_dh_arm.yaml");
+  EXPECT_EQ(s.robot.kind, RobotSource::Kind::Inline);
+  EXPECT_EQ(s.robot.convention, DhConvention::Modified);
+  EXPECT_EQ(s.chain.name(), "demo-arm-4");
+  EXPECT_EQ(s.chain.dof(), 4);
+  EXPECT_TRUE(s.chain.has_inertials());
+  EXPECT_EQ(s.chain.joint(2).name, "elbow");
+  EXPECT_DOUBLE_EQ(s.chain.joint(2).torque_min, -60);
+  EXPECT_DOUBLE_EQ(s.chain.joint(0).q_max, 170 * std::numbers::pi / 180);
+  EXPECT_EQ(s.task.frame, Frame::Base);
+  EXPECT_EQ(s.task.joints, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(s.faults, (std::vector<FaultSet>{FaultSet{1}, FaultSet{2}, FaultSet{1, 2}}));
+  EXPECT_TRUE(s.options.gravity);
+  // The inline table is the same chain as dh::modified on the same rows.
+  const double deg = std::numbers::pi / 180;
+  const Chain reference = dh::modified("ref", {{JointType::Revolute, 0, 0, 0.30, 0, 0},
+                                               {JointType::Revolute, 0, 90 * deg, 0, 0, 0},
+                                               {JointType::Revolute, 0.40, 0, 0, 0, 0},
+                                               {JointType::Revolute, 0.35, 0, 0, 0, 0}});
+  const Transform a = tool_pose(s.chain, s.state.q), b = tool_pose(reference, s.state.q);
+  EXPECT_LT((a.matrix() - b.matrix()).norm(), 1e-12);
+  const report::Report r = report::run(s);
+  EXPECT_EQ(r.faults.size(), 3u);
+}
+
+TEST(ScenarioParse, UrdfRobotRelativeToTheScenario) {
+  const std::string dir = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf";
+  const Scenario s = load_scenario_string(
+      "robot: {urdf: drake_panda_arm.urdf}\nangle_unit: rad\nq: [0, 0.3, 0, -1.5, 0, 1.8, 0.7]\n"
+      "task: {frame: tool, components: [fx, fy, fz], joints: [panda_joint2, panda_joint4, 6]}\n"
+      "manipulator: {force: [5, 0, 10]}\nhuman: {force: [0, 0, 0], limit: [10, 10, 10]}\nfaults: [[panda_joint4]]\n",
+      "urdf_case.yaml", dir);
+  EXPECT_EQ(s.robot.kind, RobotSource::Kind::Urdf);
+  EXPECT_EQ(s.robot.urdf_path, "drake_panda_arm.urdf");
+  EXPECT_EQ(s.chain.dof(), 7);
+  EXPECT_EQ(s.task.joints, (std::vector<int>{1, 3, 5}));
+  EXPECT_EQ(s.faults, std::vector<FaultSet>{FaultSet{3}});
+  EXPECT_FALSE(s.robot.tip_link.empty());
+}
+
+TEST(ScenarioParse, DegreesAndRadiansGiveTheSameResult) {
+  const double deg = std::numbers::pi / 180;
+  auto rad = [deg](double degrees) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.17g", degrees * deg);
+    return std::string(buffer);
+  };
+  // Built-in robot: only q changes.
+  const std::string in_rad = edit("angle_unit: deg\nq: [25, 60, 10, 0, 0, 0]",
+                                  "angle_unit: rad\nq: [" + rad(25) + ", " + rad(60) + ", " + rad(10) + ", 0, 0, 0]");
+  // Inline robot: q, alpha, offsets and q limits change.
+  const std::string arm_deg =
+      "robot:\n  convention: standard\n  joints:\n"
+      "    - {type: revolute, a: 0.3, alpha: 90, d: 0.2, offset: 10, q_min: -170, q_max: 170}\n"
+      "    - {type: revolute, a: 0.4, alpha: 0, d: 0, offset: -5}\n"
+      "    - {type: prismatic, a: 0, alpha: -90, theta: 30, offset: 0.1}\n"
+      "angle_unit: deg\nq: [20, 45, 0.05]\nmanipulator: {force: [10, -5, 3]}\n"
+      "human: {force: [1, 1, 1], limit: [6, 6, 6]}\nfaults: all\n";
+  const std::string arm_rad =
+      "robot:\n  convention: standard\n  joints:\n"
+      "    - {type: revolute, a: 0.3, alpha: " + rad(90) + ", d: 0.2, offset: " + rad(10) + ", q_min: " + rad(-170) +
+      ", q_max: " + rad(170) + "}\n"
+      "    - {type: revolute, a: 0.4, alpha: 0, d: 0, offset: " + rad(-5) + "}\n"
+      "    - {type: prismatic, a: 0, alpha: " + rad(-90) + ", theta: " + rad(30) + ", offset: 0.1}\n"
+      "angle_unit: rad\nq: [" + rad(20) + ", " + rad(45) + ", 0.05]\nmanipulator: {force: [10, -5, 3]}\n"
+      "human: {force: [1, 1, 1], limit: [6, 6, 6]}\nfaults: all\n";
+  const std::vector<std::pair<std::string, std::string>> pairs = {{kBase, in_rad}, {arm_deg, arm_rad}};
+  for (const auto& [deg_text, rad_text] : pairs) {
+    const Scenario a = parse(deg_text), b = parse(rad_text);
+    EXPECT_EQ(a.angle_unit, AngleUnit::Degree);
+    EXPECT_EQ(b.angle_unit, AngleUnit::Radian);
+    EXPECT_DOUBLE_EQ(a.chain.joint(0).q_max, b.chain.joint(0).q_max);
+    const report::Report ra = report::run(a), rb = report::run(b);
+    ASSERT_EQ(ra.faults.size(), rb.faults.size());
+    for (Eigen::Index i = 0; i < ra.torque.size(); ++i) EXPECT_NEAR(ra.torque[i], rb.torque[i], 1e-12);
+    for (std::size_t f = 0; f < ra.faults.size(); ++f) {
+      for (std::size_t k = 0; k < ra.faults[f].results.size(); ++k) {
+        const Result& x = ra.faults[f].results[k];
+        const Result& y = rb.faults[f].results[k];
+        EXPECT_EQ(x.status, y.status);
+        EXPECT_NEAR(x.final_jump_norm, y.final_jump_norm, 1e-12);
+        EXPECT_LT((x.torque - y.torque).norm(), 1e-12);
+        EXPECT_LT((x.human_force - y.human_force).norm(), 1e-12);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ftforce
