@@ -31,6 +31,13 @@ if(FTFORCE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Fuzzing (clang only; fuzz/CMakeLists.txt checks): the whole library under ASan+UBSan with
+# libFuzzer's coverage instrumentation; the fuzz targets add -fsanitize=fuzzer at link time.
+if(FTFORCE_BUILD_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fsanitize=fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 set(FTFORCE_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -39,8 +46,17 @@ add_library(ftforce
   src/chain.cpp
   src/robots.cpp
   src/kinematics.cpp
+  src/task_fault.cpp
+  src/bvls.cpp
+  src/solver.cpp
+  src/paper.cpp
+  src/urdf.cpp
+  src/scenario.cpp
+  src/report.cpp
 )
 add_library(ftforce::ftforce ALIAS ftforce)
+target_link_libraries(ftforce PRIVATE urdfdom::urdfdom_model)
+target_link_libraries(ftforce PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_include_directories(ftforce PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -54,6 +70,11 @@ endif()
 # --- the command-line tool ---------------------------------------------------------------
 add_executable(ftforce_cli
   apps/ftforce/main.cpp
+  apps/ftforce/cli_common.cpp
+  apps/ftforce/cmd_robots.cpp
+  apps/ftforce/cmd_kinematics.cpp
+  apps/ftforce/cmd_solve.cpp
+  apps/ftforce/cmd_paper.cpp
 )
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -85,4 +106,7 @@ if(FTFORCE_BUILD_TESTS)
 endif()
 if(FTFORCE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FTFORCE_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -55,10 +55,10 @@ const std::vector<PrintedTable>& printed_tables() {
   return tables;
 }
 
-void add_cells(std::vector<Cell>& cells, Quantity quantity, const Printed& printed,
-               const TaskVector& computed, double sign) {
+void add_cells(std::vector<Cell>& cells, Quantity quantity, const Printed& printed, const Result& result) {
   for (std::size_t i = 0; i < printed.size(); ++i) {
-    cells.push_back({quantity, static_cast<int>(i), printed[i], sign * computed[static_cast<Eigen::Index>(i)]});
+    const int index = static_cast<int>(i);
+    cells.push_back({quantity, index, printed[i], paper_value(result, quantity, index)});
   }
 }
 
@@ -98,6 +98,29 @@ const char* to_string(Quantity quantity) noexcept {
     case Quantity::ManipulatorForce: return "manipulator force after compensation";
     case Quantity::HumanForce: return "human force";
     case Quantity::FinalJump: return "force jump";
+  }
+  return "?";
+}
+
+double paper_value(const Result& r, Quantity quantity, int index) noexcept {
+  const Eigen::Index i = index;
+  switch (quantity) {
+    case Quantity::Torque: return r.torque[i];
+    case Quantity::JumpAtFault: return -r.jump_at_fault[i];  // printed as the shortfall F - F~
+    case Quantity::ManipulatorForce: return r.manipulator_force[i];
+    case Quantity::HumanForce: return r.human_force[i];
+    case Quantity::FinalJump: return -r.final_jump[i];
+  }
+  return 0.0;
+}
+
+const char* key(Quantity quantity) noexcept {
+  switch (quantity) {
+    case Quantity::Torque: return "torque";
+    case Quantity::JumpAtFault: return "jump_at_fault";
+    case Quantity::ManipulatorForce: return "manipulator_force";
+    case Quantity::HumanForce: return "human_force";
+    case Quantity::FinalJump: return "final_jump";
   }
   return "?";
 }
@@ -142,14 +165,15 @@ Reproduction reproduce(Prefer prefer) {
     }
     const Result& r = table.result;
     for (std::size_t i = 0; i < printed.torque.size(); ++i) {
-      Cell cell{Quantity::Torque, static_cast<int>(i), printed.torque[i], r.torque[static_cast<Eigen::Index>(i)]};
+      const int index = static_cast<int>(i);
+      Cell cell{Quantity::Torque, index, printed.torque[i], paper_value(r, Quantity::Torque, index)};
       cell.locked = ((r.locked >> i) & 1u) != 0;
       table.cells.push_back(cell);
     }
-    add_cells(table.cells, Quantity::JumpAtFault, printed.jump_at_fault, r.jump_at_fault, -1.0);
-    add_cells(table.cells, Quantity::ManipulatorForce, printed.manipulator_force, r.manipulator_force, 1.0);
-    add_cells(table.cells, Quantity::HumanForce, printed.human_force, r.human_force, 1.0);
-    add_cells(table.cells, Quantity::FinalJump, printed.final_jump, r.final_jump, -1.0);
+    add_cells(table.cells, Quantity::JumpAtFault, printed.jump_at_fault, r);
+    add_cells(table.cells, Quantity::ManipulatorForce, printed.manipulator_force, r);
+    add_cells(table.cells, Quantity::HumanForce, printed.human_force, r);
+    add_cells(table.cells, Quantity::FinalJump, printed.final_jump, r);
     out.tables.push_back(std::move(table));
   }
   return out;

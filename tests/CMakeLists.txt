@@ -19,3 +19,12 @@ target_compile_definitions(ftforce_tests PRIVATE
   FTFORCE_CLI="$<TARGET_FILE:ftforce_cli>")
 add_dependencies(ftforce_tests ftforce_cli)
 gtest_discover_tests(ftforce_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# A project outside the tree builds against the installed package (find_package) and runs.
+# (Not in the sanitizer build: its static library needs the sanitizer runtime to link.)
+if(NOT FTFORCE_SANITIZE)
+  add_test(NAME consumer_find_package
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+  set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 900)
+endif()

@@ -102,8 +102,12 @@ TEST(Optimal, NeverWorseThanThePaperAndCertifiedOnRandomCases) {
                          solver.torque().norm() * Eigen::MatrixXd(solver.task_pinv()).norm();
     const double tol = 1e-9 * scale;
     // Never worse than a paper strategy whose answer the motors can give.
-    if (robot.torque_violation == 0) EXPECT_LE(opt.final_jump_norm, robot.final_jump_norm + tol) << "case " << i;
-    if (human.torque_violation == 0) EXPECT_LE(opt.final_jump_norm, human.final_jump_norm + tol) << "case " << i;
+    if (robot.torque_violation == 0) {
+      EXPECT_LE(opt.final_jump_norm, robot.final_jump_norm + tol) << "case " << i;
+    }
+    if (human.torque_violation == 0) {
+      EXPECT_LE(opt.final_jump_norm, human.final_jump_norm + tol) << "case " << i;
+    }
     if (opt.final_jump_norm + 1e-6 < std::min(robot.final_jump_norm, human.final_jump_norm)) ++improved;
     // All bounds hold: the motors within theirs, the human within the limit.
     EXPECT_EQ(opt.torque_violation, 0u) << "case " << i;
@@ -131,7 +135,9 @@ TEST(Optimal, NeverWorseThanThePaperAndCertifiedOnRandomCases) {
     EXPECT_LE(cert.bounds, 1e-9 * (1.0 + solver.torque().norm())) << "case " << i;
     // Locked joints stay locked, and the identities of the other strategies hold too.
     for (int k = 0; k < solver.task_joint_count(); ++k) {
-      if ((opt.locked >> k) & 1u) EXPECT_EQ(opt.torque_change[k], 0.0);
+      if ((opt.locked >> k) & 1u) {
+        EXPECT_EQ(opt.torque_change[k], 0.0);
+      }
     }
     EXPECT_LE((opt.manipulator_force + opt.human_force - opt.final_jump - solver.task_force()).norm(), tol);
     if (::testing::Test::HasFailure()) return;
@@ -399,7 +405,6 @@ TEST(Optimal, RankDeficientPkStillReachesTheOptimum) {
 
 TEST(Optimal, WarmStartGivesTheSameAnswer) {
   Solver warm(robots::puma560(), arm());
-  test::Rng rng = test::make_rng("Optimal.Warm");
   Cooperation s = case_two_state();
   for (int i = 0; i < 200; ++i) {
     s.q[0] += 0.01;

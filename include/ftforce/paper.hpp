@@ -64,6 +64,12 @@ struct Reproduction {
   [[nodiscard]] int reproduced_count(double tolerance = 0.01) const noexcept;
 };
 
+/// The value a table shows for `quantity` (entry `index`) of a result, in the paper's
+/// convention: jumps as the shortfall -dF. The one place that convention is applied.
+[[nodiscard]] double paper_value(const Result& result, Quantity quantity, int index) noexcept;
+/// Short machine name: "torque", "jump_at_fault", "manipulator_force", "human_force", "final_jump".
+const char* key(Quantity quantity) noexcept;
+
 /// Runs both case studies through the Solver (robot_first, human_first, optimal).
 /// Throws std::runtime_error if the solver rejects the paper's own inputs.
 Reproduction reproduce(Prefer prefer = Prefer::Robot);

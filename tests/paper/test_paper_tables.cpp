@@ -108,7 +108,9 @@ TEST(Paper, ReproductionCountsEveryPrintedValue) {
   ASSERT_EQ(rep.tables.size(), 4u);
   for (const paper::Table& t : rep.tables) {
     for (const paper::Cell& c : t.cells) {
-      if (t.reproducible && c.printed) EXPECT_TRUE(c.agrees()) << "Table " << t.number << " " << paper::to_string(c.quantity) << " " << c.index;
+      if (t.reproducible && c.printed) {
+        EXPECT_TRUE(c.agrees()) << "Table " << t.number << " " << paper::to_string(c.quantity) << " " << c.index;
+      }
     }
   }
   // Tables 3, 4, 7: 40 printed numbers, all reproduced; Table 8: 12 printed, 4 of them

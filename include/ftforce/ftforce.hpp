@@ -1,0 +1,10 @@
+// ftforce/ftforce.hpp — everything a user of the library needs, in one include.
+#pragma once
+
+#include "ftforce/chain.hpp"
+#include "ftforce/fault.hpp"
+#include "ftforce/kinematics.hpp"
+#include "ftforce/robots.hpp"
+#include "ftforce/solver.hpp"
+#include "ftforce/task.hpp"
+#include "ftforce/urdf.hpp"
