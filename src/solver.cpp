@@ -323,10 +323,18 @@ void Solver::optimal_strategy(Result& out) noexcept {
   bvls::Problem& pb = problem_;
   // Variables are scaled to unit columns, x = scale .* y: P's columns can be 1e5 times the
   // human's unit columns, and unscaled multipliers would then be judged on the wrong scale.
+  // A column that is only rounding noise of P (a joint whose torque cannot move the task
+  // force, e.g. a wrist axis through the tool origin in a force-only task) is not scaled up:
+  // that joint's change is fixed at zero below, instead of being taken for an actuator.
   scale_.setOnes(nv);
+  std::uint32_t powerless = 0;
   for (int k = 0; k < h_; ++k) {
     const double norm = pk_.col(k).norm();
-    if (norm > 0.0) scale_[k] = 1.0 / norm;
+    if (norm > kNoiseFloor * p_scale_) {
+      scale_[k] = 1.0 / norm;
+    } else {
+      powerless |= 1u << k;
+    }
   }
   pb.C.setZero(m_, nv);
   for (int k = 0; k < h_; ++k) pb.C.col(k) = pk_.col(k) * scale_[k];
@@ -341,6 +349,7 @@ void Solver::optimal_strategy(Result& out) noexcept {
     const double motor = gravity_[c] + tau_[c];  // pre-fault, within limits (checked in set_state)
     pb.lo[k] = std::min(torque_min_[c] - motor, 0.0) / scale_[k];
     pb.hi[k] = std::max(torque_max_[c] - motor, 0.0) / scale_[k];
+    if ((powerless >> k) & 1u) pb.lo[k] = pb.hi[k] = 0.0;
   }
   for (int i = 0; i < m_; ++i) {
     pb.lo[h_ + i] = std::min(human_min_[i] - human_force_[i], 0.0);
