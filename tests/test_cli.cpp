@@ -356,4 +356,34 @@ TEST(CliErrors, UnknownSubcommandOrOption) {
   expect_usage_error(puma_with({"--q", "0,0,0,0,0,0", "stray"}), "stray");
 }
 
+// --urdf in place of --robot: the UR5e file from its `base` link to `tool0` is the built-in
+// ur5e (kinematics to 1e-8: the file's angles have ten digits).
+TEST(Cli, KinematicsFromUrdfEqualsTheBuiltInRobot) {
+  const std::string file = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf/ur-noetic_ur5e.urdf";
+  const std::vector<std::string> q = {"--q", "0.3,-1.2,1.5,-0.4,1.1,0.2", "--format", "json", "--frame", "base"};
+  std::vector<std::string> from_urdf = {"kinematics", "--urdf", file, "--base", "base", "--tip", "tool0"};
+  std::vector<std::string> built_in = {"kinematics", "--robot", "ur5e"};
+  from_urdf.insert(from_urdf.end(), q.begin(), q.end());
+  built_in.insert(built_in.end(), q.begin(), q.end());
+  const CliRun a = run_cli(from_urdf);
+  const CliRun b = run_cli(built_in);
+  ASSERT_EQ(a.status, 0) << describe(from_urdf, a);
+  ASSERT_EQ(b.status, 0) << describe(built_in, b);
+  const json ja = parse_json(a), jb = parse_json(b);
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_NEAR(ja["tool_pose"]["position"][r].get<double>(), jb["tool_pose"]["position"][r].get<double>(), 1e-8);
+  }
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) EXPECT_NEAR(ja["jacobian"][r][c].get<double>(), jb["jacobian"][r][c].get<double>(), 1e-8);
+  }
+}
+
+TEST(CliErrors, UrdfOptionsAreCheckedLikeEveryOther) {
+  const std::string file = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf/ur-noetic_ur5e.urdf";
+  expect_usage_error({"kinematics", "--urdf", "/nonexistent/arm.urdf", "--q", "0,0,0,0,0,0"}, "/nonexistent/arm.urdf");
+  expect_usage_error({"kinematics", "--urdf", file, "--tip", "no_such_link", "--q", "0,0,0,0,0,0"}, "no_such_link");
+  expect_usage_error({"kinematics", "--urdf", file, "--robot", "ur5e", "--q", "0,0,0,0,0,0"}, "--robot");
+  expect_usage_error({"kinematics", "--q", "0,0,0,0,0,0"}, "--robot NAME or --urdf PATH");
+}
+
 }  // namespace

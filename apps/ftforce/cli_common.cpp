@@ -1,6 +1,8 @@
 // apps/ftforce/cli_common.cpp — see cli_common.hpp.
 #include "cli_common.hpp"
 
+#include "ftforce/urdf.hpp"
+
 #include "ftforce/robots.hpp"
 
 #include <fcntl.h>
@@ -39,10 +41,23 @@ int CommandRunner::run(const CLI::App& app) const {
 void add_robot_options(CLI::App& sub, RobotSource& source) {
   std::string names;
   for (const std::string& name : robots::names()) names += (names.empty() ? "" : ", ") + name;
-  sub.add_option("--robot", source.robot, "Built-in robot: " + names)->required()->type_name("NAME");
+  CLI::Option* robot = sub.add_option("--robot", source.robot, "Built-in robot: " + names)->type_name("NAME");
+  CLI::Option* urdf = sub.add_option("--urdf", source.urdf, "URDF file, in place of --robot")->type_name("PATH");
+  CLI::Option* base = sub.add_option("--base", source.base_link, "URDF base link (default: the root)")->type_name("LINK");
+  CLI::Option* tip = sub.add_option("--tip", source.tip_link, "URDF tip link (default: the end of the only chain)")->type_name("LINK");
+  robot->excludes(urdf);
+  base->needs(urdf);
+  tip->needs(urdf);
 }
 
 Chain resolve_robot(const RobotSource& source) {
+  if (!source.urdf.empty()) {
+    // The loader's message names the file and the problem; warnings go to stderr.
+    urdf::LoadReport loaded = urdf::load_file(source.urdf, {source.base_link, source.tip_link});
+    for (const std::string& warning : loaded.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
+    return std::move(loaded.chain);
+  }
+  if (source.robot.empty()) throw UsageError("give the robot: --robot NAME or --urdf PATH");
   try {
     return robots::by_name(source.robot);
   } catch (const std::invalid_argument& e) {

@@ -56,13 +56,13 @@ void register_solve(CLI::App& app, CommandRunner& run);
 void register_paper(CLI::App& app, CommandRunner& run);
 
 // --- the robot a subcommand works on --------------------------------------------------------------
-/// Where "the robot" comes from. Today only --robot NAME (a built-in model).
-/// Seam for URDF: add `urdf`, `base_link`, `tip_link` here, their options in
-/// add_robot_options (--urdf PATH [--base LINK] [--tip LINK], exclusive with --robot, e.g.
-/// an option group with require_option(1)), and the branch in resolve_robot. Subcommands
-/// only call these two functions, so none of them changes.
+/// Where "the robot" comes from: --robot NAME (a built-in model) or --urdf PATH
+/// [--base LINK] [--tip LINK]. Subcommands only call the two functions below.
 struct RobotSource {
-  std::string robot;  ///< built-in robot name (ftforce::robots::names())
+  std::string robot;      ///< built-in robot name (ftforce::robots::names())
+  std::string urdf;       ///< URDF file path
+  std::string base_link;  ///< URDF base link; empty: the root
+  std::string tip_link;   ///< URDF tip link; empty: the default tip
 };
 /// Adds the options that select the robot to `sub`, storing into `source` (which must
 /// outlive parsing).
