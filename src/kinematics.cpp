@@ -1,4 +1,9 @@
 // kinematics.cpp — one recursive pass over the chain; see kinematics.hpp.
+// The pass works on rotation + translation (3x3 and 3-vector), never on 4x4 matrices, and
+// skips the work the DH structure makes trivial: a fixed transform that is the identity
+// (standard DH revolute joints have none before the motion) or a pure translation (modified
+// DH revolute joints have Tz(d) after it) costs nothing or a matrix-vector product; the
+// joint's own motion Rz(q) rotates two columns, Tz(q) moves the origin along the third.
 #include "ftforce/kinematics.hpp"
 
 #include <cmath>
@@ -16,6 +21,26 @@ void check_q(const Chain& chain, const Eigen::VectorXd& q) {
   if (!q.allFinite()) throw std::invalid_argument("q has a value that is not finite");
 }
 
+// True when the rotation part is exactly the identity (checked entry by entry: cheaper than
+// the product it saves).
+inline bool rotation_is_identity(const Transform& t) noexcept {
+  const double* m = t.matrix().data();  // column-major 4x4
+  return m[0] == 1.0 && m[1] == 0.0 && m[2] == 0.0 && m[4] == 0.0 && m[5] == 1.0 && m[6] == 0.0 &&
+         m[8] == 0.0 && m[9] == 0.0 && m[10] == 1.0;
+}
+
+// pose = pose * t for a rigid t.
+inline void compose(Transform& pose, const Transform& t) noexcept {
+  if (rotation_is_identity(t)) {
+    const Eigen::Vector3d& p = t.translation();
+    if (p.x() != 0.0 || p.y() != 0.0 || p.z() != 0.0) pose.translation().noalias() += pose.linear() * p;
+    return;
+  }
+  pose.translation().noalias() += pose.linear() * t.translation();
+  const Eigen::Matrix3d r = pose.linear() * t.linear();
+  pose.linear() = r;
+}
+
 }  // namespace
 
 const char* to_string(Frame frame) noexcept { return frame == Frame::Base ? "base" : "tool"; }
@@ -27,7 +52,7 @@ void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::Vector
   Transform pose = chain.base();
   for (int i = 0; i < n; ++i) {
     const Joint& joint = chain.joints()[static_cast<std::size_t>(i)];
-    pose = pose * joint.before;
+    compose(pose, joint.before);
     out.motion[static_cast<std::size_t>(i)] = pose;
     const double value = q[i] + joint.offset;
     if (joint.type == JointType::Revolute) {
@@ -41,10 +66,11 @@ void forward_kinematics(const Chain& chain, const Eigen::Ref<const Eigen::Vector
     } else {
       pose.translation() += value * pose.linear().col(2);
     }
-    pose = pose * joint.after;
+    compose(pose, joint.after);
     out.link[static_cast<std::size_t>(i)] = pose;
   }
-  out.tool = pose * chain.tool();
+  compose(pose, chain.tool());
+  out.tool = pose;
 }
 
 void jacobian(const Chain& chain, const Kinematics& fk, Frame frame, Jacobian& out) noexcept {

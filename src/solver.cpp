@@ -1,6 +1,32 @@
 // solver.cpp — the solve path: state (kinematics, torques, P), the reduced Pk of a fault,
 // and the three allocation strategies. Everything after construction is noexcept and
-// allocation-free: buffers are fixed-capacity Eigen types held in the Solver.
+// allocation-free: buffers are fixed-capacity Eigen types held in the Solver. With the
+// build option FTFORCE_EIGEN_NO_MALLOC (EIGEN_RUNTIME_NO_MALLOC), set_state and solve run
+// with Eigen's heap guard off (any Eigen allocation asserts where eigen_assert is active,
+// i.e. in a build without NDEBUG), restoring the caller's setting on return.
+//
+// Rank decisions (documented contract, the property tests check them against JacobiSVD):
+//   P  = pinv(J_task^T): singular values <= rank_tolerance * s_max dropped.
+//   Pk = the healthy columns of P: singular values <= max(rank_tolerance * s_max(Pk),
+//        1e-13 * s_max(P)) dropped (the second term: what is left of a column after a
+//        fault can be rounding noise of P, which must not count as rank).
+// Fast paths (same decisions, fewer flops): both pseudo-inverses are first tried through the
+// small symmetric positive definite system, k = min(rows, cols):
+//   P:  A = J J^T (m <= nt, P = A^-1 J) or A = J^T J (nt < m, P = J A^-1);
+//   Pk: G = Pk^T Pk (h < m, pinv = G^-1 Pk^T) or G = Pk Pk^T (h > m, pinv = Pk^T G^-1);
+//       a square Pk (h = m) is inverted by LU instead (see fast_reduce).
+// Cholesky (LLT) of A, then its explicit inverse, and the condition estimate
+//   c = trace(A) * trace(A^-1), with kappa(A) <= c <= k^2 kappa(A), kappa(A) = kappa(M)^2.
+// The fast result is used only when the Cholesky succeeds and
+//   c <= kFastCondition (1e6: kappa(M) <= 1e3, so the normal equations lose at most ~6
+//        digits of the 16 and agree with the SVD to ~1e-10 relative), and
+//   c * (kRankMargin * rank_tolerance)^2 < 1: every singular value exceeds the tolerance
+//        by the margin, so the SVD would keep all k of them (full rank) as well; for Pk also
+//   1 / trace(G^-1) > (kRankMargin * 1e-13 * ||P||_F)^2: s_min(Pk)^2 >= 1/trace(G^-1) and
+//        ||P||_F >= s_max(P), so the noise floor cannot drop a singular value either.
+// Otherwise (near a singularity, rank deficient, or tolerance-sensitive) the SVD decides,
+// exactly as before. tests/test_realtime.cpp checks both paths agree on random and
+// near-singular poses.
 #include "ftforce/solver.hpp"
 
 #include <algorithm>
@@ -15,6 +41,133 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Relative size of rounding noise in the entries of P (a few hundred ulps).
 constexpr double kNoiseFloor = 1e-13;
+// Largest condition estimate trace(A) trace(A^-1) of a normal-equation system accepted by
+// the fast paths, and the margin by which its singular values must clear a rank threshold.
+constexpr double kFastCondition = 1e6;
+constexpr double kRankMargin = 4.0;
+// Largest 2-norm condition bound k * kappa_1 of a square Pk inverted by LU (no squaring).
+constexpr double kFastConditionLu = 1e8;
+
+// Eigen's heap guard around the solve path (FTFORCE_EIGEN_NO_MALLOC builds only).
+struct NoMallocScope {
+#ifdef FTFORCE_EIGEN_NO_MALLOC
+  bool previous = Eigen::internal::is_malloc_allowed();
+  NoMallocScope() noexcept { Eigen::internal::set_is_malloc_allowed(false); }
+  ~NoMallocScope() { Eigen::internal::set_is_malloc_allowed(previous); }
+#endif
+  NoMallocScope(const NoMallocScope&) = delete;
+  NoMallocScope& operator=(const NoMallocScope&) = delete;
+#ifndef FTFORCE_EIGEN_NO_MALLOC
+  NoMallocScope() noexcept = default;
+#endif
+};
+
+// Inverse of the SPD matrix `a` (k x k, k <= 6) by Cholesky, a = L L^T, a^-1 = L^-T L^-1,
+// written out for these small sizes (Eigen's dynamic-size LLT and triangular solves cost
+// several times more here). Returns the condition estimate trace(a) * trace(a^-1), or +inf
+// when a pivot is not positive (a is not numerically positive definite).
+template <class Square>
+double spd_inverse(const Square& a, Square& inverse) noexcept {
+  const int k = static_cast<int>(a.rows());
+  double l[kMaxTask][kMaxTask];   // L, lower triangle
+  double li[kMaxTask][kMaxTask];  // L^-1, lower triangle
+  double trace = 0.0;
+  for (int j = 0; j < k; ++j) {
+    trace += a(j, j);
+    double d = a(j, j);
+    for (int p = 0; p < j; ++p) d -= l[j][p] * l[j][p];
+    if (!(d > 0.0)) return kInf;
+    const double ljj = std::sqrt(d);
+    l[j][j] = ljj;
+    const double inv = 1.0 / ljj;
+    for (int i = j + 1; i < k; ++i) {
+      double v = a(i, j);
+      for (int p = 0; p < j; ++p) v -= l[i][p] * l[j][p];
+      l[i][j] = v * inv;
+    }
+  }
+  for (int j = 0; j < k; ++j) {  // L^-1 by forward substitution, column by column
+    li[j][j] = 1.0 / l[j][j];
+    for (int i = j + 1; i < k; ++i) {
+      double v = 0.0;
+      for (int p = j; p < i; ++p) v -= l[i][p] * li[p][j];
+      li[i][j] = v / l[i][i];
+    }
+  }
+  inverse.resize(k, k);
+  double trace_inverse = 0.0;
+  for (int c = 0; c < k; ++c) {  // a^-1 = L^-T L^-1, symmetric
+    for (int r = c; r < k; ++r) {
+      double v = 0.0;
+      for (int p = r; p < k; ++p) v += li[p][r] * li[p][c];
+      inverse(r, c) = v;
+      inverse(c, r) = v;
+    }
+    trace_inverse += inverse(c, c);
+  }
+  const double c = trace * trace_inverse;
+  return std::isfinite(c) && c > 0.0 ? c : kInf;
+}
+
+// Inverse of the square matrix `a` (k x k, k <= 6) by LU with partial pivoting, written out
+// for these small sizes. Returns the 1-norm condition number ||a||_1 ||a^-1||_1 of the
+// computed inverse, or +inf when a pivot is zero (a singular).
+template <class Square>
+double square_inverse(const Square& a, Square& inverse) noexcept {
+  const int k = static_cast<int>(a.rows());
+  double lu[kMaxTask][kMaxTask];
+  int perm[kMaxTask];
+  double a_norm = 0.0;
+  for (int c = 0; c < k; ++c) {
+    double column = 0.0;
+    for (int r = 0; r < k; ++r) {
+      lu[r][c] = a(r, c);
+      column += std::abs(a(r, c));
+    }
+    a_norm = std::max(a_norm, column);
+  }
+  for (int r = 0; r < k; ++r) perm[r] = r;
+  for (int j = 0; j < k; ++j) {
+    int pivot = j;
+    for (int r = j + 1; r < k; ++r) {
+      if (std::abs(lu[r][j]) > std::abs(lu[pivot][j])) pivot = r;
+    }
+    if (!(lu[pivot][j] != 0.0)) return kInf;
+    if (pivot != j) {
+      for (int c = 0; c < k; ++c) std::swap(lu[j][c], lu[pivot][c]);
+      std::swap(perm[j], perm[pivot]);
+    }
+    const double inv = 1.0 / lu[j][j];
+    for (int r = j + 1; r < k; ++r) {
+      const double f = lu[r][j] * inv;
+      lu[r][j] = f;
+      for (int c = j + 1; c < k; ++c) lu[r][c] -= f * lu[j][c];
+    }
+  }
+  inverse.resize(k, k);
+  double inverse_norm = 0.0;
+  for (int c = 0; c < k; ++c) {  // column c of a^-1: solve L U x = P e_c
+    double x[kMaxTask];
+    for (int r = 0; r < k; ++r) {
+      double v = perm[r] == c ? 1.0 : 0.0;
+      for (int p = 0; p < r; ++p) v -= lu[r][p] * x[p];
+      x[r] = v;
+    }
+    for (int r = k - 1; r >= 0; --r) {
+      double v = x[r];
+      for (int p = r + 1; p < k; ++p) v -= lu[r][p] * x[p];
+      x[r] = v / lu[r][r];
+    }
+    double column = 0.0;
+    for (int r = 0; r < k; ++r) {
+      inverse(r, c) = x[r];
+      column += std::abs(x[r]);
+    }
+    inverse_norm = std::max(inverse_norm, column);
+  }
+  const double c = a_norm * inverse_norm;
+  return std::isfinite(c) && c > 0.0 ? c : kInf;
+}
 
 bool all_finite(const auto& v) noexcept { return v.allFinite(); }
 
@@ -118,9 +271,13 @@ Solver::Solver(Chain chain, const ForceTask& task, const SolverOptions& options)
       }
     }
   }
+  for (int i = 0; i < nt_; ++i) {
+    any_torque_limit_ = any_torque_limit_ || std::isfinite(torque_min_[i]) || std::isfinite(torque_max_[i]);
+  }
   if (!(options_.jump_tolerance > 0.0)) throw std::invalid_argument("jump_tolerance: must be > 0");
   motor_bounded_ = options_.gravity && chain_.has_inertials();
   gravity_.setZero(nt_);
+  gravity_valid_ = true;
   // Size every buffer once, here, so that the solve path never has to.
   jacobian_.setZero(6, n_);
   j_task_t_.setZero(m_, nt_);
@@ -128,12 +285,74 @@ Solver::Solver(Chain chain, const ForceTask& task, const SolverOptions& options)
   pk_.setZero(m_, nt_);
   pk_pinv_.setZero(nt_, m_);
   tau_.setZero(nt_);
+  const int k = std::min(m_, nt_);
+  gram_.setZero(k, k);
+  gram_inv_.setZero(k, k);
+  gram_k_.setZero(k, k);
+  gram_k_inv_.setZero(k, k);
   svd_ = Eigen::JacobiSVD<TaskMatrix>(m_, nt_, Eigen::ComputeThinU | Eigen::ComputeThinV);
   svd_k_ = Eigen::JacobiSVD<TaskMatrix>(m_, nt_, Eigen::ComputeThinU | Eigen::ComputeThinV);
 }
 
+bool Solver::fast_task_pinv() noexcept {
+  const bool by_rows = m_ <= nt_;  // J_task (m x nt) of full row rank: A = J J^T
+  if (by_rows) {
+    gram_.noalias() = j_task_t_ * j_task_t_.transpose();
+  } else {
+    gram_.noalias() = j_task_t_.transpose() * j_task_t_;
+  }
+  const double c = spd_inverse(gram_, gram_inv_);
+  const double margin = kRankMargin * task_.rank_tolerance;
+  if (!(c <= kFastCondition && c * margin * margin < 1.0)) return false;
+  if (by_rows) {
+    p_.noalias() = gram_inv_ * j_task_t_;  // (J J^T)^-1 J
+  } else {
+    p_.noalias() = j_task_t_ * gram_inv_;  // J (J^T J)^-1
+  }
+  rank_ = std::min(m_, nt_);
+  return true;
+}
+
+void Solver::svd_task_pinv() noexcept {
+  // J_task = U S V^T, so J_task^T = V S U^T and P = pinv(J_task^T) = U S^+ V^T.
+  svd_.compute(j_task_t_, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  // pinv_from_svd builds V S^+ U^T of the matrix it was given (J_task): that is P^T.
+  HealthyPinv pt;
+  const auto& sv = svd_.singularValues();
+  rank_ = pinv_from_svd(svd_, sv.size() > 0 ? task_.rank_tolerance * sv[0] : 0.0, pt);
+  p_ = pt.transpose();
+  // The largest singular value of P is 1 / (smallest kept one of J_task): the scale of
+  // the rounding noise in P's entries, which the reduced Pk must not count as rank.
+  p_scale_ = rank_ > 0 ? 1.0 / sv[rank_ - 1] : 0.0;
+  p_scale_valid_ = true;
+}
+
+double Solver::p_largest() noexcept {
+  if (!p_scale_valid_) {
+    // Fast path: P P^T = A^-1 (m <= nt) or P^T P = A^-1 (nt < m), so s_max(P)^2 is the
+    // largest eigenvalue of A^-1 = 1 / the smallest singular value of J_task squared.
+    svd_.compute(j_task_t_, 0);
+    const auto& sv = svd_.singularValues();
+    p_scale_ = rank_ > 0 && sv[rank_ - 1] > 0.0 ? 1.0 / sv[rank_ - 1] : 0.0;
+    p_scale_valid_ = true;
+  }
+  return p_scale_;
+}
+
+void Solver::compute_gravity() const noexcept {
+  gravity_.setZero(nt_);
+  if (motor_bounded_) {
+    JointVector g;
+    ftforce::gravity_torque(chain_, fk_, g);
+    for (int i = 0; i < nt_; ++i) gravity_[i] = g[columns_[static_cast<std::size_t>(i)]];
+  }
+  gravity_valid_ = true;
+}
+
 Status Solver::set_state(const Cooperation& in) noexcept {
+  [[maybe_unused]] const NoMallocScope no_malloc;
   has_state_ = false;
+  reduced_valid_ = false;
   if (in.q.size() != n_ || !all_finite(in.q)) return Status::InvalidInput;
   if (in.human_force.size() != m_ || !all_finite(in.human_force)) return Status::InvalidInput;
   if (in.human_min.size() != m_ || in.human_max.size() != m_) return Status::InvalidInput;
@@ -150,23 +369,15 @@ Status Solver::set_state(const Cooperation& in) noexcept {
 
   forward_kinematics(chain_, in.q, fk_);
   ftforce::jacobian(chain_, fk_, task_.frame, jacobian_);
-  for (int r = 0; r < m_; ++r) {
-    for (int c = 0; c < nt_; ++c) {
+  for (int c = 0; c < nt_; ++c) {
+    for (int r = 0; r < m_; ++r) {
       j_task_t_(r, c) = jacobian_(rows_[static_cast<std::size_t>(r)], columns_[static_cast<std::size_t>(c)]);
     }
   }
-  // J_task = U S V^T, so J_task^T = V S U^T and P = pinv(J_task^T) = U S^+ V^T.
-  svd_.compute(j_task_t_, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  {
-    // pinv_from_svd builds V S^+ U^T of the matrix it was given (J_task): that is P^T.
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxTask> pt;
-    const auto& sv = svd_.singularValues();
-    rank_ = pinv_from_svd(svd_, sv.size() > 0 ? task_.rank_tolerance * sv[0] : 0.0, pt);
-    p_ = pt.transpose();
-    // The largest singular value of P is 1 / (smallest kept one of J_task): the scale of
-    // the rounding noise in P's entries, which the reduced Pk must not count as rank.
-    p_scale_ = rank_ > 0 ? 1.0 / sv[rank_ - 1] : 0.0;
-  }
+  p_scale_valid_ = false;
+  p_fast_ = options_.fast_paths && fast_task_pinv();
+  if (!p_fast_) svd_task_pinv();
+  p_frobenius_ = p_.norm();
   if (from_force) {
     tau_.noalias() = j_task_t_.transpose() * in.manipulator_force;
   } else {
@@ -178,13 +389,9 @@ Status Solver::set_state(const Cooperation& in) noexcept {
   human_max_ = in.human_max;
   task_force_ = manipulator_force_ + human_force_;
 
-  if (motor_bounded_) {
-    JointVector g;
-    ftforce::gravity_torque(chain_, fk_, g);
-    for (int i = 0; i < nt_; ++i) gravity_[i] = g[columns_[static_cast<std::size_t>(i)]];
-  } else {
-    gravity_.setZero(nt_);
-  }
+  // G(q) only matters against a finite torque limit; otherwise it is computed when asked for.
+  gravity_valid_ = false;
+  if (any_torque_limit_) compute_gravity();
   // The human must be within the limit before the fault, or no strategy can keep it there.
   for (int i = 0; i < m_; ++i) {
     if (human_force_[i] < human_min_[i] - bound_tolerance(human_min_[i]) ||
@@ -195,34 +402,83 @@ Status Solver::set_state(const Cooperation& in) noexcept {
   // Motor torques outside their limits before the fault make the optimal problem
   // infeasible; the paper's strategies ignore limits and still answer.
   prefault_torque_violation_ = 0;
-  for (int c = 0; c < nt_; ++c) {
-    const double motor = gravity_[c] + tau_[c];
-    if (motor < torque_min_[c] - bound_tolerance(torque_min_[c]) ||
-        motor > torque_max_[c] + bound_tolerance(torque_max_[c])) {
-      prefault_torque_violation_ |= 1u << c;
+  if (any_torque_limit_) {
+    for (int c = 0; c < nt_; ++c) {
+      const double motor = gravity_[c] + tau_[c];
+      if (motor < torque_min_[c] - bound_tolerance(torque_min_[c]) ||
+          motor > torque_max_[c] + bound_tolerance(torque_max_[c])) {
+        prefault_torque_violation_ |= 1u << c;
+      }
     }
   }
-  has_state_ = true;  // the warm start survives: the active set stays a good first guess
+  has_state_ = true;  // the warm starts survive: the active sets stay a good first guess
   return Status::Ok;
 }
 
+bool Solver::fast_reduce() noexcept {
+  const double margin = kRankMargin * task_.rank_tolerance;
+  const double floor = kRankMargin * kNoiseFloor * p_frobenius_;
+  if (h_ == m_) {
+    // Square Pk (one fault of a 6-D task on 7 joints, ...): pinv = inverse, by LU, which
+    // loses kappa(Pk) and not its square, so it serves up to kappa_1 = 1e8. With
+    // kappa_2 <= k kappa_1 and s_min >= 1 / (sqrt(k) ||Pk^-1||_1), the same three tests.
+    gram_k_ = pk_;  // square workspace
+    const double c1 = square_inverse(gram_k_, gram_k_inv_);
+    const double c2 = static_cast<double>(h_) * c1;
+    if (!(c2 <= kFastConditionLu && c2 * margin < 1.0)) return false;
+    const double inverse_norm_1 = c1 / pk_.cwiseAbs().colwise().sum().maxCoeff();
+    if (!(1.0 > floor * std::sqrt(static_cast<double>(h_)) * inverse_norm_1)) return false;
+    pk_pinv_ = gram_k_inv_;
+    return true;
+  }
+  const bool by_columns = h_ <= m_;  // Pk (m x h) of full column rank: G = Pk^T Pk
+  const int k = by_columns ? h_ : m_;
+  gram_k_.resize(k, k);
+  if (by_columns) {
+    gram_k_.noalias() = pk_.transpose() * pk_;
+  } else {
+    gram_k_.noalias() = pk_ * pk_.transpose();
+  }
+  gram_k_inv_.resize(k, k);
+  const double c = spd_inverse(gram_k_, gram_k_inv_);
+  if (!(c <= kFastCondition && c * margin * margin < 1.0)) return false;
+  if (!(1.0 > floor * floor * gram_k_inv_.trace())) return false;
+  if (by_columns) {
+    pk_pinv_.noalias() = gram_k_inv_ * pk_.transpose();  // (Pk^T Pk)^-1 Pk^T
+  } else {
+    pk_pinv_.noalias() = pk_.transpose() * gram_k_inv_;  // Pk^T (Pk Pk^T)^-1
+  }
+  return true;
+}
+
 int Solver::reduce(std::uint32_t locked_task_mask) noexcept {
+  // P is fixed between set_state calls: a fault set already reduced is reused (the paper's
+  // strategies and the optimum of one fault share it).
+  if (reduced_valid_ && reduced_mask_ == locked_task_mask) return reduced_rank_;
   h_ = 0;
   for (int c = 0; c < nt_; ++c) {
     if (((locked_task_mask >> c) & 1u) == 0) healthy_[static_cast<std::size_t>(h_++)] = c;
   }
   pk_.resize(m_, h_);
   for (int k = 0; k < h_; ++k) pk_.col(k) = p_.col(healthy_[static_cast<std::size_t>(k)]);
+  reduced_mask_ = locked_task_mask;
+  reduced_valid_ = true;
+  pk_fast_ = false;
   if (h_ == 0) {
     pk_pinv_.resize(0, m_);
-    return 0;
+    return reduced_rank_ = 0;
+  }
+  const bool fast = options_.fast_paths && fast_reduce();
+  if (fast) {
+    pk_fast_ = true;
+    return reduced_rank_ = std::min(h_, m_);
   }
   svd_k_.compute(pk_, Eigen::ComputeThinU | Eigen::ComputeThinV);
   // Relative to Pk's own largest singular value, as for P; and never below the noise floor
   // of P's entries, so that a fault which leaves only rounding noise has rank 0.
   const auto& sv = svd_k_.singularValues();
-  const double threshold = std::max(task_.rank_tolerance * (sv.size() > 0 ? sv[0] : 0.0), kNoiseFloor * p_scale_);
-  return pinv_from_svd(svd_k_, threshold, pk_pinv_);
+  const double threshold = std::max(task_.rank_tolerance * (sv.size() > 0 ? sv[0] : 0.0), kNoiseFloor * p_largest());
+  return reduced_rank_ = pinv_from_svd(svd_k_, threshold, pk_pinv_);
 }
 
 Status Solver::solve(const Cooperation& in, const FaultSet& faults, Strategy strategy, Result& out) noexcept {
@@ -238,6 +494,7 @@ Status Solver::solve(const Cooperation& in, const FaultSet& faults, Strategy str
 }
 
 Status Solver::solve(const FaultSet& faults, Strategy strategy, Result& out) noexcept {
+  [[maybe_unused]] const NoMallocScope no_malloc;
   out.strategy = strategy;
   out.faults = faults;
   out.iterations = 0;
@@ -280,7 +537,6 @@ Status Solver::solve(const FaultSet& faults, Strategy strategy, Result& out) noe
 void Solver::paper_strategy(Strategy strategy, Result& out) noexcept {
   // Healthy-joint change U (h) and human total force hF' (m), then finish() derives the rest.
   TaskJointVector u(h_);
-  TaskVector human(m_);
   TaskVector wanted(m_);  // the human total each strategy asks for, before the limit
   if (strategy == Strategy::RobotFirst) {
     // Eq. (34): U = -pinv(Pk) dF0; Eq. (35): residual r = (I - Pk pinv(Pk)) dF0;
@@ -289,13 +545,13 @@ void Solver::paper_strategy(Strategy strategy, Result& out) noexcept {
     TaskVector residual = jump0_;
     residual.noalias() += pk_ * u;
     wanted = human_force_ - residual;
-    human = wanted.cwiseMax(human_min_).cwiseMin(human_max_);
+    out.human_force = wanted.cwiseMax(human_min_).cwiseMin(human_max_);
   } else {
     // Eq. (39): the human takes -dF0 within the limit (the saturated change, which is what
     // Eqs. (40)-(42) mean); Eq. (41): the healthy joints take what remains by least squares.
     wanted = human_force_ - jump0_;
-    human = wanted.cwiseMax(human_min_).cwiseMin(human_max_);
-    TaskVector remaining = jump0_ + (human - human_force_);
+    out.human_force = wanted.cwiseMax(human_min_).cwiseMin(human_max_);
+    TaskVector remaining = jump0_ + (out.human_force - human_force_);
     u.noalias() = -(pk_pinv_ * remaining);
   }
   for (int i = 0; i < m_; ++i) {
@@ -306,112 +562,85 @@ void Solver::paper_strategy(Strategy strategy, Result& out) noexcept {
   }
   out.torque_change.setZero(nt_);
   for (int k = 0; k < h_; ++k) out.torque_change[healthy_[static_cast<std::size_t>(k)]] = u[k];
-  out.human_force = human;
   finish(out);
 }
 
+// Eq. (32) under the limits: x = [U (h healthy joints); dh (m)], minimise
+// ||[Pk I] x + dF0||^2 with box bounds, then break ties lexicographically: among the minimal
+// jumps the least human change (prefer robot) or torque change (prefer human), then the least
+// change of the other. The variables are scaled to unit columns, x = scale .* y: P's columns
+// can be 1e5 times the human's unit columns, and unscaled multipliers would then be judged on
+// the wrong scale. A column of Pk that is only rounding noise of P (norm <= 1e-13 s_max(P), a
+// joint whose torque cannot move the task force, e.g. a wrist axis through the tool origin in
+// a force-only task) is not scaled up: that joint keeps its torque (its change is fixed at
+// zero), instead of being taken for an actuator.
+//
+// The lexicographic optimum is unique in the jump, the first and (with the first fixed) the
+// second objective, so it can be reached by shorter routes when they apply, all exact:
+//  * prefer robot: solve the robot's box problem R = min ||Pk U + dF0|| over the torque box
+//    alone (h variables, no equality). If the human's remainder dh = -dF0 - Pk U fits the
+//    human's box, the jump is zero (stage 1 optimal) and R's optimum is a lower bound of
+//    stage 2 (R relaxes the human's box) attained by a feasible point, so dh is the stage-2
+//    optimum. U is then unique when Pk has full column rank (well conditioned); otherwise
+//    stage 3 (min ||U|| subject to Pk U = -dF0 - dh and the box) picks it.
+//  * prefer human: if -dF0 fits the human's box, the human alone cancels the jump, U = 0.
+//  * the general path (stages 1-3 below) skips stage 3 where the equality fixes the second
+//    block: always for prefer human (dh = f - Pk U), and for prefer robot when Pk has full
+//    column rank (well conditioned).
 void Solver::optimal_strategy(Result& out) noexcept {
-  // Eq. (32) under the limits: x = [U (h healthy joints); dh (m)], minimise
-  // ||[Pk I] x + dF0||^2 with box bounds, then break ties lexicographically (each stage keeps
-  // the previous stages' optimum as an equality and minimises the next objective).
   if (prefault_torque_violation_ != 0) {
     out.torque_violation = prefault_torque_violation_;
     out.status = Status::InfeasibleBeforeFault;
     return;
   }
   const int nv = h_ + m_;
-  bvls::Problem& pb = problem_;
-  // Variables are scaled to unit columns, x = scale .* y: P's columns can be 1e5 times the
-  // human's unit columns, and unscaled multipliers would then be judged on the wrong scale.
-  // A column that is only rounding noise of P (a joint whose torque cannot move the task
-  // force, e.g. a wrist axis through the tool origin in a force-only task) is not scaled up:
-  // that joint's change is fixed at zero below, instead of being taken for an actuator.
   scale_.setOnes(nv);
-  std::uint32_t powerless = 0;
+  pk_scaled_.setZero(m_, h_);
+  powerless_ = 0;
+  // Powerless: norm <= 1e-13 s_max(P). ||P||_F / sqrt(rank) <= s_max(P) <= ||P||_F decides
+  // all but a thin band without s_max(P) itself (an SVD in the fast path).
+  const double noise_hi = kNoiseFloor * p_frobenius_;
+  const double noise_lo = noise_hi / std::sqrt(static_cast<double>(std::max(rank_, 1)));
   for (int k = 0; k < h_; ++k) {
     const double norm = pk_.col(k).norm();
-    if (norm > kNoiseFloor * p_scale_) {
-      scale_[k] = 1.0 / norm;
+    const bool powerless = norm <= noise_lo || (norm <= noise_hi && !(norm > kNoiseFloor * p_largest()));
+    if (powerless) {
+      powerless_ |= 1u << k;
     } else {
-      powerless |= 1u << k;
+      scale_[k] = 1.0 / norm;
+      pk_scaled_.col(k) = pk_.col(k) * scale_[k];
     }
   }
-  pb.C.setZero(m_, nv);
-  for (int k = 0; k < h_; ++k) pb.C.col(k) = pk_.col(k) * scale_[k];
-  pb.C.rightCols(m_).setIdentity();
-  pb.d = -jump0_;
-  pb.E.resize(0, nv);
-  pb.f.resize(0);
-  pb.lo.resize(nv);
-  pb.hi.resize(nv);
+  lo_.resize(nv);
+  hi_.resize(nv);
   for (int k = 0; k < h_; ++k) {
     const int c = healthy_[static_cast<std::size_t>(k)];
     const double motor = gravity_[c] + tau_[c];  // pre-fault, within limits (checked in set_state)
-    pb.lo[k] = std::min(torque_min_[c] - motor, 0.0) / scale_[k];
-    pb.hi[k] = std::max(torque_max_[c] - motor, 0.0) / scale_[k];
-    if ((powerless >> k) & 1u) pb.lo[k] = pb.hi[k] = 0.0;
+    lo_[k] = std::min(torque_min_[c] - motor, 0.0) / scale_[k];
+    hi_[k] = std::max(torque_max_[c] - motor, 0.0) / scale_[k];
+    if ((powerless_ >> k) & 1u) lo_[k] = hi_[k] = 0.0;  // keeps its torque
   }
   for (int i = 0; i < m_; ++i) {
-    pb.lo[h_ + i] = std::min(human_min_[i] - human_force_[i], 0.0);
-    pb.hi[h_ + i] = std::max(human_max_[i] - human_force_[i], 0.0);
+    lo_[h_ + i] = std::min(human_min_[i] - human_force_[i], 0.0);
+    hi_[h_ + i] = std::max(human_max_[i] - human_force_[i], 0.0);
   }
-  const int cap = options_.max_iterations > 0 ? options_.max_iterations : -1;  // -1: bvls default
-  const bool warm = warm_valid_ && warm_mask_ == out.locked;
-  bvls::Status s = bvls::solve_box(pb, warm ? warm_.data() : nullptr, bvls_ws_, bvls_result_, cap);
-  int iterations = bvls_result_.iterations;
-  bool capped = s == bvls::Status::IterationLimit;
-  if (static_cast<int>(s) < 0) {
-    out.status = Status::InvalidInput;
-    return;
-  }
-  warm_ = bvls_result_.active;
-  warm_mask_ = out.locked;
-  warm_valid_ = true;
-
-  // Stage 2 and 3: the stage-1 optimum A y = A y1 becomes an equality constraint.
-  pb.E = pb.C;
-  pb.f.noalias() = pb.C * bvls_result_.x;
-  // A variable held at a bound with a nonzero multiplier sits at that bound in every
-  // minimiser (the gradient A^T dF is the same for all of them), so it is fixed there:
-  // exact, and it keeps later stages from drifting along near-null directions of A.
-  // Rounding in the residual is about eps (|d| + |A| |y|); the columns of A are unit.
-  const double multiplier_tol = 1e-9 * (1.0 + pb.d.norm() + pb.C.norm() * bvls_result_.x.norm());
-  for (int j = 0; j < nv; ++j) {
-    const bvls::Bound held = bvls_result_.active[static_cast<std::size_t>(j)];
-    if ((held == bvls::Bound::Lower || held == bvls::Bound::Upper) &&
-        std::abs(bvls_result_.multipliers[j]) > multiplier_tol) {
-      pb.lo[j] = pb.hi[j] = bvls_result_.x[j];
+  int iterations = 0;
+  bool capped = false;
+  route_start_valid_ = false;
+  const bool routed = options_.prefer == Prefer::Robot ? optimal_robot_route(out.locked) : optimal_human_route();
+  if (routed) {
+    iterations = bvls_result_.iterations;
+    capped = bvls_result_.status == bvls::Status::IterationLimit;
+  } else {
+    const int route_iterations = route_start_valid_ ? bvls_result_.iterations : 0;
+    optimal_stages(out.locked, capped, iterations);
+    if (iterations >= 0) iterations += route_iterations;
+    if (iterations < 0) {
+      out.status = Status::InvalidInput;
+      return;
     }
   }
-  // Who gives way first: prefer robot = least human change, prefer human = least torque change.
-  const bool human_first_stage = options_.prefer == Prefer::Robot;
-  for (int stage = 0; stage < 2; ++stage) {
-    const bool minimise_human = (stage == 0) == human_first_stage;
-    const int begin = minimise_human ? h_ : 0;
-    const int size = minimise_human ? m_ : h_;
-    if (size == 0) continue;
-    x_stage_ = bvls_result_.x;
-    if (stage == 1) {
-      // Fix what stage 2 chose: the other block, exactly at its minimiser.
-      const int fixed_begin = minimise_human ? 0 : h_;
-      const int fixed_size = minimise_human ? h_ : m_;
-      for (int j = fixed_begin; j < fixed_begin + fixed_size; ++j) pb.lo[j] = pb.hi[j] = x_stage_[j];
-    }
-    // The objective is the unscaled change: ||scale .* y|| over the block.
-    pb.C.setZero(size, nv);
-    for (int j = 0; j < size; ++j) pb.C(j, begin + j) = scale_[begin + j];
-    pb.d.setZero(size);
-    s = bvls::solve(pb, x_stage_, bvls_result_.active.data(), bvls_ws_, bvls_result_, cap);
-    iterations += bvls_result_.iterations;
-    capped = capped || s == bvls::Status::IterationLimit;
-    if (static_cast<int>(s) < 0) {
-      // Cannot happen for a feasible start; keep the stage-1 answer rather than none.
-      bvls_result_.x = x_stage_;
-      break;
-    }
-  }
-  bvls_result_.x.array() *= scale_.array();  // back to x = [U; dh]
-  const bvls::Vector& x = bvls_result_.x;
+  const bvls::Vector& x = x_opt_;  // [U; dh], unscaled
   out.iterations = iterations;
   out.torque_change.setZero(nt_);
   for (int k = 0; k < h_; ++k) out.torque_change[healthy_[static_cast<std::size_t>(k)]] = x[k];
@@ -438,6 +667,203 @@ void Solver::optimal_strategy(Result& out) noexcept {
   }
 }
 
+bool Solver::optimal_human_route() noexcept {
+  for (int i = 0; i < m_; ++i) {
+    const double want = -jump0_[i];
+    if (!(want >= lo_[h_ + i] && want <= hi_[h_ + i])) return false;
+  }
+  x_opt_.setZero(h_ + m_);
+  x_opt_.tail(m_) = -jump0_;
+  bvls_result_.iterations = 0;
+  bvls_result_.status = bvls::Status::Optimal;
+  return true;
+}
+
+bool Solver::optimal_robot_route(std::uint32_t locked) noexcept {
+  bvls::Problem& pb = problem_;
+  const int nv = h_ + m_;
+  // First the unconstrained answer: U0 = pinv(Pk) d (robot_first's change), d = -dF0. If U0
+  // fits the torque box and the residual r0 = d - Pk U0 the human's box, it is the optimum
+  // (zero jump; r0 is the least remainder any U leaves; U0 the least-norm U that leaves it).
+  const TaskVector d = -jump0_;
+  TaskJointVector u0(h_);
+  u0.noalias() = pk_pinv_ * d;
+  for (int k = 0; k < h_; ++k) {
+    if ((powerless_ >> k) & 1u) u0[k] = 0.0;  // pinv(Pk) already leaves it at rounding level
+  }
+  bool u0_fits = true;
+  for (int k = 0; k < h_; ++k) u0_fits = u0_fits && u0[k] >= lo_[k] * scale_[k] && u0[k] <= hi_[k] * scale_[k];
+  if (u0_fits) {
+    TaskVector r0 = d;
+    r0.noalias() -= pk_ * u0;
+    bool r0_fits = true;
+    for (int i = 0; i < m_; ++i) {
+      const double lo = lo_[h_ + i], hi = hi_[h_ + i];
+      const double tol = 1e-12 * (1.0 + std::abs(d[i]) + std::abs(lo) + std::abs(hi));
+      r0_fits = r0_fits && r0[i] >= lo - tol && r0[i] <= hi + tol;
+      r0[i] = std::clamp(r0[i], lo, hi);
+    }
+    if (r0_fits) {
+      x_opt_.resize(nv);
+      x_opt_.head(h_) = u0;
+      x_opt_.tail(m_) = r0;
+      bvls_result_.iterations = 0;
+      bvls_result_.status = bvls::Status::Optimal;
+      return true;
+    }
+  }
+  // R: min ||Pk_s y - d|| over the robot's (scaled) box.
+  pb.C = pk_scaled_;
+  pb.d = d;
+  pb.E.resize(0, h_);
+  pb.f.resize(0);
+  pb.lo = lo_.head(h_);
+  pb.hi = hi_.head(h_);
+  const int cap = options_.max_iterations > 0 ? options_.max_iterations : -1;
+  const bool warm = warm_robot_.valid[locked];
+  bvls::Status s = bvls::solve_box(pb, warm ? warm_robot_.active[locked].data() : nullptr, bvls_ws_, bvls_result_, cap);
+  if (s != bvls::Status::Optimal) return false;  // capped or refused: take the general path
+  warm_robot_.active[locked] = bvls_result_.active;
+  warm_robot_.valid[locked] = true;
+  // The human's remainder must fit the human's box (within rounding of its size).
+  TaskVector remainder = pb.d;
+  remainder.noalias() -= pb.C * bvls_result_.x;
+  bool fits = true;
+  for (int i = 0; i < m_; ++i) {
+    const double lo = lo_[h_ + i], hi = hi_[h_ + i];
+    const double tol = 1e-12 * (1.0 + std::abs(pb.d[i]) + std::abs(lo) + std::abs(hi));
+    fits = fits && remainder[i] >= lo - tol && remainder[i] <= hi + tol;
+    remainder[i] = std::clamp(remainder[i], lo, hi);
+  }
+  if (!fits) {
+    // The human cannot take all of the remainder: the general path starts from R's answer
+    // with the human clipped into the box, which is usually close to the stage-1 optimum.
+    route_start_.resize(nv);
+    route_start_.head(h_) = bvls_result_.x.head(h_);
+    route_start_.tail(m_) = remainder;
+    for (int j = 0; j < nv; ++j) {
+      bvls::Bound b = j < h_ ? bvls_result_.active[static_cast<std::size_t>(j)] : bvls::Bound::Free;
+      if (j >= h_) {
+        if (remainder[j - h_] == lo_[j]) b = bvls::Bound::Lower;
+        if (remainder[j - h_] == hi_[j]) b = bvls::Bound::Upper;
+      }
+      route_active_[static_cast<std::size_t>(j)] = b;
+    }
+    route_start_valid_ = true;
+    return false;
+  }
+  int iterations = bvls_result_.iterations;
+  bool stage3 = !(pk_fast_ && reduced_rank_ == h_);
+  if (stage3) {
+    // U is not fixed by Pk U = d - dh. The least-norm U on that affine set is pinv(Pk) (d - dh)
+    // (d - dh = Pk U_R is in the range of Pk); if it fits the box it is stage 3's answer.
+    TaskVector target = d - remainder;
+    u0.noalias() = pk_pinv_ * target;
+    for (int k = 0; k < h_; ++k) {
+      if ((powerless_ >> k) & 1u) u0[k] = 0.0;
+    }
+    bool fits_box = true;
+    for (int k = 0; k < h_; ++k) fits_box = fits_box && u0[k] >= lo_[k] * scale_[k] && u0[k] <= hi_[k] * scale_[k];
+    if (fits_box) {
+      for (int k = 0; k < h_; ++k) bvls_result_.x[k] = u0[k] / scale_[k];
+      stage3 = false;
+    }
+  }
+  if (stage3) {
+    // Otherwise stage 3 proper: min ||U|| on that affine set within the box.
+    pb.E = pk_scaled_;
+    pb.f = pb.d - remainder;
+    pb.C.setZero(h_, h_);
+    for (int k = 0; k < h_; ++k) pb.C(k, k) = scale_[k];
+    pb.d.setZero(h_);
+    x_stage_ = bvls_result_.x;
+    s = bvls::solve(pb, x_stage_, bvls_result_.active.data(), bvls_ws_, bvls_result_, cap);
+    iterations += bvls_result_.iterations;
+    if (static_cast<int>(s) < 0) return false;
+  }
+  x_opt_.resize(nv);
+  x_opt_.head(h_) = bvls_result_.x.head(h_).cwiseProduct(scale_.head(h_));
+  x_opt_.tail(m_) = remainder;
+  bvls_result_.iterations = iterations;
+  return true;
+}
+
+void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations) noexcept {
+  const int nv = h_ + m_;
+  bvls::Problem& pb = problem_;
+  pb.lo = lo_;
+  pb.hi = hi_;
+  pb.C.setZero(m_, nv);
+  pb.C.leftCols(h_) = pk_scaled_;
+  pb.C.rightCols(m_).setIdentity();
+  pb.d = -jump0_;
+  pb.E.resize(0, nv);
+  pb.f.resize(0);
+  const int cap = options_.max_iterations > 0 ? options_.max_iterations : -1;  // -1: bvls default
+  const bool warm = warm_.valid[locked];
+  bvls::Status s;
+  if (route_start_valid_) {
+    s = bvls::solve(pb, route_start_, route_active_.data(), bvls_ws_, bvls_result_, cap);
+  } else {
+    s = bvls::solve_box(pb, warm ? warm_.active[locked].data() : nullptr, bvls_ws_, bvls_result_, cap);
+  }
+  iterations = bvls_result_.iterations;
+  capped = s == bvls::Status::IterationLimit;
+  if (static_cast<int>(s) < 0) {
+    iterations = -1;
+    return;
+  }
+  warm_.active[locked] = bvls_result_.active;
+  warm_.valid[locked] = true;
+
+  // Stage 2 and 3: the stage-1 optimum A y = A y1 becomes an equality constraint.
+  pb.E = pb.C;
+  pb.f.noalias() = pb.C * bvls_result_.x;
+  // A variable held at a bound with a nonzero multiplier sits at that bound in every
+  // minimiser (the gradient A^T dF is the same for all of them), so it is fixed there:
+  // exact, and it keeps later stages from drifting along near-null directions of A.
+  // Rounding in the residual is about eps (|d| + |A| |y|); the columns of A are unit.
+  const double multiplier_tol = 1e-9 * (1.0 + pb.d.norm() + pb.C.norm() * bvls_result_.x.norm());
+  for (int j = 0; j < nv; ++j) {
+    const bvls::Bound held = bvls_result_.active[static_cast<std::size_t>(j)];
+    if ((held == bvls::Bound::Lower || held == bvls::Bound::Upper) &&
+        std::abs(bvls_result_.multipliers[j]) > multiplier_tol) {
+      pb.lo[j] = pb.hi[j] = bvls_result_.x[j];
+    }
+  }
+  // Who gives way first: prefer robot = least human change, prefer human = least torque change.
+  const bool human_first_stage = options_.prefer == Prefer::Robot;
+  // Stage 3 is implied by the equality when the second block is a function of the first:
+  // dh = f - Pk U always; U from dh when Pk has full column rank.
+  const bool stage3_implied = !human_first_stage || (pk_fast_ && reduced_rank_ == h_);
+  for (int stage = 0; stage < (stage3_implied ? 1 : 2); ++stage) {
+    const bool minimise_human = (stage == 0) == human_first_stage;
+    const int begin = minimise_human ? h_ : 0;
+    const int size = minimise_human ? m_ : h_;
+    if (size == 0) continue;
+    x_stage_ = bvls_result_.x;
+    if (stage == 1) {
+      // Fix what stage 2 chose: the other block, exactly at its minimiser.
+      const int fixed_begin = minimise_human ? 0 : h_;
+      const int fixed_size = minimise_human ? h_ : m_;
+      for (int j = fixed_begin; j < fixed_begin + fixed_size; ++j) pb.lo[j] = pb.hi[j] = x_stage_[j];
+    }
+    // The objective is the unscaled change: ||scale .* y|| over the block.
+    pb.C.setZero(size, nv);
+    for (int j = 0; j < size; ++j) pb.C(j, begin + j) = scale_[begin + j];
+    pb.d.setZero(size);
+    s = bvls::solve(pb, x_stage_, bvls_result_.active.data(), bvls_ws_, bvls_result_, cap);
+    iterations += bvls_result_.iterations;
+    capped = capped || s == bvls::Status::IterationLimit;
+    if (static_cast<int>(s) < 0) {
+      // Cannot happen for a feasible start; keep the stage-1 answer rather than none.
+      bvls_result_.x = x_stage_;
+      break;
+    }
+  }
+  x_opt_ = bvls_result_.x.cwiseProduct(scale_);  // back to x = [U; dh]
+}
+
 void Solver::finish(Result& out) noexcept {
   out.torque = tau_ + out.torque_change;
   out.human_change = out.human_force - human_force_;
@@ -449,11 +875,13 @@ void Solver::finish(Result& out) noexcept {
   }
   out.final_jump = out.manipulator_force + out.human_force - task_force_;
   out.final_jump_norm = out.final_jump.norm();
-  for (int c = 0; c < nt_; ++c) {
-    const double motor = gravity_[c] + out.torque[c];
-    if (motor < torque_min_[c] - bound_tolerance(torque_min_[c]) ||
-        motor > torque_max_[c] + bound_tolerance(torque_max_[c])) {
-      out.torque_violation |= 1u << c;
+  if (any_torque_limit_) {
+    for (int c = 0; c < nt_; ++c) {
+      const double motor = gravity_[c] + out.torque[c];
+      if (motor < torque_min_[c] - bound_tolerance(torque_min_[c]) ||
+          motor > torque_max_[c] + bound_tolerance(torque_max_[c])) {
+        out.torque_violation |= 1u << c;
+      }
     }
   }
   const double scale = 1.0 + task_force_.norm() + out.jump_at_fault.norm();

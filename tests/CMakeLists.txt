@@ -9,8 +9,9 @@ get_filename_component(FTFORCE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSO
 
 file(GLOB FTFORCE_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_*.cpp)
-add_executable(ftforce_tests ${FTFORCE_TEST_SOURCES})
-target_include_directories(ftforce_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+# The benchmark's baseline and inputs (bench/) are checked against ftforce by test_realtime.cpp.
+add_executable(ftforce_tests ${FTFORCE_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/bench/baseline.cpp)
+target_include_directories(ftforce_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/bench ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(ftforce_tests PRIVATE ftforce ${orocos_kdl_LIBRARIES} GTest::gtest GTest::gtest_main)
 target_compile_options(ftforce_tests PRIVATE ${FTFORCE_WARNINGS})
 target_compile_definitions(ftforce_tests PRIVATE

@@ -13,6 +13,7 @@
 
 #include <Eigen/SVD>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -76,6 +77,9 @@ struct SolverOptions {
   double jump_tolerance = 1e-9;
   /// Iteration cap of each bounded least-squares stage; <= 0 chooses a default.
   int max_iterations = 0;
+  /// Use the fast paths (normal equations where well conditioned, see solver.cpp; the rank
+  /// decisions are the SVD's). false: every pseudo-inverse by SVD, for tests and comparison.
+  bool fast_paths = true;
 };
 
 /// Everything solve() reports. Sizes: vectors over task joints have nt entries (task order),
@@ -135,10 +139,20 @@ class Solver {
   [[nodiscard]] const TaskVector& human_force() const noexcept { return human_force_; }
   [[nodiscard]] const TaskVector& task_force() const noexcept { return task_force_; }  ///< F = P tau + hF
   /// G(q) on the task joints when the bound is on the motor torque, else zero (nt).
-  [[nodiscard]] const TaskJointVector& gravity_torque() const noexcept { return gravity_; }
+  /// Computed on first use after set_state (it only matters against a finite torque limit).
+  [[nodiscard]] const TaskJointVector& gravity_torque() const noexcept {
+    if (!gravity_valid_) compute_gravity();
+    return gravity_;
+  }
   [[nodiscard]] bool motor_torque_bounded() const noexcept { return motor_bounded_; }
   [[nodiscard]] const TaskJointVector& torque_min() const noexcept { return torque_min_; }
   [[nodiscard]] const TaskJointVector& torque_max() const noexcept { return torque_max_; }
+  /// True when the last set_state computed P through the normal equations (fast path), false
+  /// when by SVD (near a singularity, rank deficient, or fast_paths off).
+  [[nodiscard]] bool task_pinv_fast() const noexcept { return p_fast_; }
+  /// True when the last solve's pinv(Pk) came from a fast path (LU for a square Pk, else the
+  /// normal equations), false when by SVD.
+  [[nodiscard]] bool reduced_pinv_fast() const noexcept { return pk_fast_; }
   /// Bit i: task joint i's motor torque breaks its limit before the fault (optimal then
   /// answers InfeasibleBeforeFault).
   [[nodiscard]] std::uint32_t prefault_torque_violation() const noexcept { return prefault_torque_violation_; }
@@ -146,12 +160,28 @@ class Solver {
  private:
   using TaskSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTask, kMaxTask>;
   using HealthyPinv = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxTask>;
+  /// Warm-start working sets, one per fault set (task-joint mask, nt <= kMaxDof).
+  struct WarmTable {
+    std::array<std::array<bvls::Bound, bvls::kMaxVariables>, (1u << kMaxDof)> active{};
+    std::array<bool, (1u << kMaxDof)> valid{};
+  };
 
-  // Pseudo-inverse of the healthy columns of P, with the rank; fills pk_, pk_pinv_.
+  // P = pinv(J_task^T) through the small symmetric system when it is well conditioned;
+  // false when the SVD must decide (see solver.cpp).
+  bool fast_task_pinv() noexcept;
+  void svd_task_pinv() noexcept;
+  // Pseudo-inverse of the healthy columns of P, with the rank; fills pk_, pk_pinv_. Cached
+  // per fault set until the next set_state.
   int reduce(std::uint32_t locked_task_mask) noexcept;
+  bool fast_reduce() noexcept;
+  double p_largest() noexcept;  // s_max(P), computed on demand in the fast path
   void paper_strategy(Strategy strategy, Result& out) noexcept;
   void optimal_strategy(Result& out) noexcept;
+  bool optimal_robot_route(std::uint32_t locked) noexcept;
+  bool optimal_human_route() noexcept;
+  void optimal_stages(std::uint32_t locked, bool& capped, int& iterations) noexcept;
   void finish(Result& out) noexcept;
+  void compute_gravity() const noexcept;
 
   Chain chain_;
   ForceTask task_;
@@ -161,6 +191,7 @@ class Solver {
   std::array<int, kMaxDof> columns_{};     // chain joint of each task joint
   TaskJointVector torque_min_, torque_max_;
   bool motor_bounded_ = false;
+  bool any_torque_limit_ = false;          // some task joint has a finite limit
   bool has_state_ = false;
 
   // State.
@@ -168,11 +199,16 @@ class Solver {
   Jacobian jacobian_;
   TaskMatrix j_task_t_;        // nt x m would be J^T; we keep J_task (m x nt) here
   Eigen::JacobiSVD<TaskMatrix> svd_;
+  TaskSquare gram_, gram_inv_;             // J J^T (m <= nt) or J^T J, and its inverse
   TaskMatrix p_;
   int rank_ = 0;
-  double p_scale_ = 0.0;       // largest singular value of P
+  bool p_fast_ = false;        // P came from the normal equations
+  double p_scale_ = 0.0;       // largest singular value of P (valid when p_scale_valid_)
+  bool p_scale_valid_ = false;
+  double p_frobenius_ = 0.0;   // ||P||_F >= s_max(P)
   TaskJointVector tau_;
-  TaskJointVector gravity_;
+  mutable TaskJointVector gravity_;        // G(q) on the task joints, computed on demand
+  mutable bool gravity_valid_ = false;
   TaskVector manipulator_force_, human_force_, human_min_, human_max_, task_force_;
 
   // Per-fault workspace.
@@ -180,16 +216,27 @@ class Solver {
   int h_ = 0;
   TaskMatrix pk_;                          // m x h, the healthy columns of P
   Eigen::JacobiSVD<TaskMatrix> svd_k_;
+  TaskSquare gram_k_, gram_k_inv_;         // Pk^T Pk (h < m), Pk Pk^T (h > m) or Pk (h = m), and its inverse
   HealthyPinv pk_pinv_;                    // h x m
+  bool pk_fast_ = false;                   // pk_pinv_ came from a fast path (LU / normal equations)
+  std::uint32_t reduced_mask_ = 0;         // fault set pk_ / pk_pinv_ belong to
+  bool reduced_valid_ = false;
+  int reduced_rank_ = 0;
   TaskVector jump0_;
   bvls::Problem problem_;
   bvls::Workspace bvls_ws_;
   bvls::Result bvls_result_;
-  std::array<bvls::Bound, bvls::kMaxVariables> warm_{};
   bvls::Vector x_stage_;                   // start point of each lexicographic stage
   bvls::Vector scale_;                     // column scaling of the variables, x = scale .* y
-  std::uint32_t warm_mask_ = 0;            // fault set (task-joint mask) the warm start belongs to
-  bool warm_valid_ = false;
+  bvls::Vector x_opt_;                     // the optimum [U; dh] of the last optimal solve
+  bvls::Vector lo_, hi_;                   // bounds of y = [U; dh] / scale (optimal)
+  TaskMatrix pk_scaled_;                   // Pk .* scale, rounding-noise columns zero
+  std::uint32_t powerless_ = 0;            // healthy columns (k < h) that are rounding noise of P
+  WarmTable warm_;                         // stage 1 of the general path
+  WarmTable warm_robot_;                   // the robot's box problem of the fast route
+  bvls::Vector route_start_;               // start of stage 1 from the route's answer
+  std::array<bvls::Bound, bvls::kMaxVariables> route_active_{};
+  bool route_start_valid_ = false;
   std::uint32_t prefault_torque_violation_ = 0;  // task joints whose G + tau breaks a limit
 };
 
