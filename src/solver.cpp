@@ -170,6 +170,8 @@ double square_inverse(const Square& a, Square& inverse) noexcept {
 }
 
 bool all_finite(const auto& v) noexcept { return v.allFinite(); }
+// True when v's squared norm is finite (so are its entries and its norm).
+bool finite_norm(const auto& v) noexcept { return std::isfinite(v.squaredNorm()); }
 
 bool no_nan(const auto& v) noexcept {
   for (Eigen::Index i = 0; i < v.size(); ++i) {
@@ -392,6 +394,13 @@ Status Solver::set_state(const Cooperation& in) noexcept {
   // G(q) only matters against a finite torque limit; otherwise it is computed when asked for.
   gravity_valid_ = false;
   if (any_torque_limit_) compute_gravity();
+  // Finite inputs can still overflow (forces of 1e200 N, links of 1e200 m): refuse a state
+  // whose derived quantities, or their squared norms, are not finite, so every norm below is.
+  if (!finite_norm(p_) || !finite_norm(tau_) || !finite_norm(manipulator_force_) ||
+      !finite_norm(task_force_) || !finite_norm(human_force_) ||
+      (any_torque_limit_ && !finite_norm(gravity_))) {
+    return Status::InvalidInput;
+  }
   // The human must be within the limit before the fault, or no strategy can keep it there.
   for (int i = 0; i < m_; ++i) {
     if (human_force_[i] < human_min_[i] - bound_tolerance(human_min_[i]) ||
@@ -887,6 +896,11 @@ void Solver::finish(Result& out) noexcept {
   const double scale = 1.0 + task_force_.norm() + out.jump_at_fault.norm();
   if (out.status != Status::IterationLimit) {
     out.status = out.final_jump_norm <= options_.jump_tolerance * scale ? Status::Ok : Status::Degraded;
+  }
+  // set_state keeps every input norm finite; an answer that still overflows is no answer.
+  if (!std::isfinite(scale) || !finite_norm(out.final_jump) || !finite_norm(out.torque) ||
+      !finite_norm(out.human_force)) {
+    out.status = Status::InvalidInput;
   }
 }
 

@@ -3,11 +3,14 @@
 // reference in support/cooperation.hpp, and the extreme but valid cases.
 #include "support/cooperation.hpp"
 
+#include "ftforce/paper.hpp"
 #include "ftforce/robots.hpp"
 #include "ftforce/solver.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace ftforce {
@@ -125,25 +128,10 @@ TEST(Strategies, PropertiesAndPlainReferenceOnRandomCases) {
 
 // --- Extreme but valid cases -------------------------------------------------------------
 
-Cooperation paper_two_state() {
-  const double d = std::numbers::pi / 180.0;
-  Cooperation c;
-  c.q.resize(6);
-  c.q << 25 * d, 60 * d, 10 * d, 0, 0, 0;
-  c.manipulator_force = TaskVector::Constant(3, 0.0);
-  c.manipulator_force << 45, 70, 5;
-  c.human_force.resize(3);
-  c.human_force << 5, 10, 5;
-  c.human_min = TaskVector::Constant(3, -20.0);
-  c.human_max = TaskVector::Constant(3, 20.0);
-  return c;
-}
+// The paper's Case II (PUMA 560, arm joints 1-3, tool frame), from the library's own table.
+Cooperation paper_two_state() { return paper::case_two().state; }
 
-ForceTask arm_task() {
-  ForceTask t;
-  t.joints = {0, 1, 2};
-  return t;
-}
+ForceTask arm_task() { return paper::case_two().task; }
 
 TEST(Strategies, EveryForceJointLockedLeavesItToTheHuman) {
   Solver solver(robots::puma560(), arm_task());
@@ -217,6 +205,56 @@ TEST(Strategies, InvalidInputsAreStatusesNotCrashes) {
   EXPECT_EQ(solver.solve(FaultSet{9}, Strategy::RobotFirst, r), Status::InvalidInput);  // no such joint
   EXPECT_EQ(solver.solve(FaultSet{1}, static_cast<Strategy>(7), r), Status::InvalidInput);
   EXPECT_STREQ(to_string(Status::InfeasibleBeforeFault), "infeasible_before_fault");
+}
+
+// Fuzzing finding 4: finite inputs whose products overflow gave "ok" with an infinite jump.
+// Such a state is refused; one a hundred orders of magnitude smaller still solves, finitely.
+TEST(Strategies, FiniteInputsThatOverflowAreRefusedNotOk) {
+  SolverOptions no_limits;  // the PUMA's motor limits would refuse forces of 1e100 N first
+  no_limits.no_torque_limits = true;
+  Solver solver(robots::puma560(), arm_task(), no_limits);
+  Cooperation state = paper_two_state();
+  state.manipulator_force *= 1e300;
+  EXPECT_EQ(solver.set_state(state), Status::InvalidInput);
+  Result r;
+  EXPECT_EQ(solver.solve(FaultSet{1}, Strategy::RobotFirst, r), Status::NoState);
+
+  state = paper_two_state();
+  state.manipulator_force *= 1e100;
+  state.human_force *= 1e100;
+  state.human_min *= 1e100;
+  state.human_max *= 1e100;
+  ASSERT_EQ(solver.set_state(state), Status::Ok);
+  for (const Strategy strategy : {Strategy::RobotFirst, Strategy::HumanFirst, Strategy::Optimal}) {
+    const Status status = solver.solve(FaultSet{2}, strategy, r);
+    EXPECT_GE(static_cast<int>(status), 0) << to_string(strategy) << ": " << to_string(status);
+    EXPECT_TRUE(std::isfinite(r.final_jump_norm)) << to_string(strategy);
+    EXPECT_TRUE(r.torque.allFinite() && r.human_force.allFinite()) << to_string(strategy);
+    // The same problem scaled back must give the same jump, relative to the scale.
+    Solver unit(robots::puma560(), arm_task(), no_limits);
+    Result ru;
+    ASSERT_EQ(unit.set_state(paper_two_state()), Status::Ok);
+    ASSERT_GE(static_cast<int>(unit.solve(FaultSet{2}, strategy, ru)), 0);
+    EXPECT_NEAR(r.final_jump_norm / 1e100, ru.final_jump_norm, 1e-9 * (1.0 + ru.final_jump_norm))
+        << to_string(strategy);
+  }
+
+  // Links of 1e200 m with a 1e200 N force: J^T F overflows although every input is finite.
+  DhRow link;
+  link.a = 1e200;
+  Solver giant(dh::standard("giant", {link, link}), []() {
+    ForceTask t;
+    t.joints = {0, 1};
+    t.components = {Component::Fx, Component::Fy};
+    return t;
+  }());
+  Cooperation g;
+  g.q = JointVector::Constant(2, 0.3);
+  g.manipulator_force = TaskVector::Constant(2, 1e200);
+  g.human_force = TaskVector::Zero(2);
+  g.human_min = TaskVector::Constant(2, -std::numeric_limits<double>::infinity());
+  g.human_max = TaskVector::Constant(2, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(giant.set_state(g), Status::InvalidInput);
 }
 
 }  // namespace

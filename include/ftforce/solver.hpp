@@ -40,7 +40,8 @@ enum class Status : int {
   Ok = 0,                 ///< the final force jump is zero (within tolerance)
   Degraded = 1,           ///< a force jump remains: the limits or the rank prevent full recovery
   IterationLimit = 2,     ///< optimal solver stopped at its iteration cap; the answer is feasible
-  InvalidInput = -1,      ///< sizes, NaN/inf, limits min > max, a locked joint outside the task
+  InvalidInput = -1,      ///< sizes, NaN/inf, limits min > max, a locked joint outside the task,
+                          ///< or finite inputs so large that the forces or torques overflow
   InfeasibleBeforeFault = -2,  ///< the pre-fault human force or motor torque already breaks its limits
   NoState = -3,           ///< solve() called before a successful set_state()
 };
