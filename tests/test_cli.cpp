@@ -2,16 +2,14 @@
 // Results are compared with the library recomputed here; the error contract is checked for
 // every kind of bad input: exit status 2, exactly one line on stderr naming the offending
 // value, nothing on stdout.
+#include "support/cli.hpp"
+
 #include "ftforce/chain.hpp"
 #include "ftforce/kinematics.hpp"
 #include "ftforce/robots.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -26,65 +24,16 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliRun {
-  int status = -1;  ///< exit status, or -1 when the process did not exit normally
-  std::string out;
-  std::string err;
-};
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// A fresh empty folder for one test's files.
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ftforce_test_cli_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs the CLI with `args` (no shell), capturing stdout and stderr through files.
-CliRun run_cli(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const fs::path dir = scratch_dir("run" + std::to_string(counter++));
-  const fs::path out_path = dir / "stdout", err_path = dir / "stderr";
-  std::vector<std::string> argv_strings = {FTFORCE_CLI};
-  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& s : argv_strings) argv.push_back(s.data());
-  argv.push_back(nullptr);
-
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int out_fd = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    const int err_fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    if (out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0) ::_exit(127);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  CliRun run;
-  int status = 0;
-  if (pid > 0 && ::waitpid(pid, &status, 0) == pid && WIFEXITED(status)) run.status = WEXITSTATUS(status);
-  run.out = read_file(out_path);
-  run.err = read_file(err_path);
-  fs::remove_all(dir);
-  return run;
-}
+using ftforce::test::CliRun;
+using ftforce::test::count_lines;
+using ftforce::test::read_file;
+using ftforce::test::run_cli;
+using ftforce::test::scratch_dir;
 
 std::string describe(const std::vector<std::string>& args, const CliRun& run) {
   std::string text = "ftforce";
   for (const std::string& a : args) text += " '" + a + "'";
   return text + "\nstatus " + std::to_string(run.status) + "\nstdout: " + run.out + "\nstderr: " + run.err;
-}
-
-int count_lines(const std::string& text) {
-  int lines = 0;
-  for (const char c : text) lines += c == '\n' ? 1 : 0;
-  return lines + (!text.empty() && text.back() != '\n' ? 1 : 0);
 }
 
 // Exit 2, one line on stderr that starts "ftforce: error:" and contains `fragment`, empty stdout.

@@ -12,6 +12,8 @@
 // Then the bad inputs the catalogue in docs/testing.md needs and no other file tests: URDF
 // problems through a scenario, .nan in q, the solve command's own errors, and the C++ API's
 // rejection of bad tasks and bad states.
+#include "support/cli.hpp"
+
 #include "ftforce/kinematics.hpp"
 #include "ftforce/robots.hpp"
 #include "ftforce/solver.hpp"
@@ -28,10 +30,6 @@
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Dense>
-
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -61,58 +59,11 @@ const std::string kUr5eUrdf = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf/ur
 
 // ---- running the CLI -------------------------------------------------------------------------
 
-struct CliRun {
-  int status = -1;  ///< exit status, -1 when the process did not exit normally
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ftforce_test_examples_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs the CLI (no shell), stdout and stderr captured through files.
-CliRun run_cli(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const fs::path dir = scratch_dir("run" + std::to_string(counter++));
-  const fs::path out_path = dir / "stdout", err_path = dir / "stderr";
-  std::vector<std::string> strings = {FTFORCE_CLI};
-  strings.insert(strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& s : strings) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int out_fd = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    const int err_fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    if (out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0) ::_exit(127);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  CliRun run;
-  int status = 0;
-  if (pid > 0 && ::waitpid(pid, &status, 0) == pid && WIFEXITED(status)) run.status = WEXITSTATUS(status);
-  run.out = slurp(out_path);
-  run.err = slurp(err_path);
-  fs::remove_all(dir);
-  return run;
-}
-
-int count_lines(const std::string& text) {
-  int lines = 0;
-  for (const char c : text) lines += c == '\n' ? 1 : 0;
-  return lines + (!text.empty() && text.back() != '\n' ? 1 : 0);
-}
+using ftforce::test::CliRun;
+using ftforce::test::count_lines;
+using ftforce::test::run_cli;
+using ftforce::test::scratch_dir;
+using ftforce::test::read_file;
 
 // `ftforce solve PATH --format json`, which must succeed without warnings.
 json solve_json(const std::string& path) {
@@ -625,7 +576,7 @@ TEST(Examples, EveryExampleScenarioHasAHeaderAndRuns) {
   for (const auto& entry : fs::directory_iterator(kExamples)) {
     if (entry.path().extension() != ".yaml") continue;
     ++count;
-    const std::string text = slurp(entry.path());
+    const std::string text = read_file(entry.path());
     EXPECT_EQ(text.rfind("# ", 0), 0u) << entry.path() << ": starts with a comment saying what it shows";
     EXPECT_NE(text.find("# Run: ftforce solve examples/scenarios/" + entry.path().filename().string()), std::string::npos)
         << entry.path() << ": says how to run it";
@@ -662,7 +613,7 @@ TEST(Examples, Ur5eUrdfPushMatchesTheIndependentComputation) {
 // arm ...), so G(q), the torque violations and the optimal (whose bound is G + tau + U)
 // differ; with `gravity: false` on both, the optimal's jump and human share agree too.
 TEST(Examples, Ur5eUrdfPushIsTheBuiltInUr5eChain) {
-  const std::string text = slurp(kExamples + "/ur5e_urdf_push.yaml");
+  const std::string text = read_file(kExamples + "/ur5e_urdf_push.yaml");
   const std::string robot_line = "robot: {urdf: ../../../shared/robots/urdf/ur-noetic_ur5e.urdf, base: base, tip: tool0}";
   const fs::path dir = scratch_dir("urdf_vs_builtin");
   const fs::path builtin = dir / "builtin.yaml", urdf_nograv = dir / "urdf_nograv.yaml", builtin_nograv = dir / "builtin_nograv.yaml";
@@ -758,7 +709,7 @@ TEST(Examples, Ur5eWristLimitsBindAndTheMinimalJumpGrows) {
   EXPECT_LT((f.jump0 + f.pk * (-f.pk_pinv * f.jump0)).norm(), 1e-9);
   const fs::path dir = scratch_dir("wrist_none");
   const fs::path none = dir / "ur5e_wrist_limits_none.yaml";
-  std::ofstream(none) << replace_once(slurp(kExamples + "/ur5e_wrist_limits.yaml"), "  force: [50, -50, 20]\n",
+  std::ofstream(none) << replace_once(read_file(kExamples + "/ur5e_wrist_limits.yaml"), "  force: [50, -50, 20]\n",
                                       "  force: [50, -50, 20]\n  torque_limit: none\n");
   const json jn = solve_json(none.string());
   ASSERT_TRUE(jn.contains("faults"));
@@ -839,7 +790,7 @@ TEST(ExamplesOptimal, JointThatCannotMoveTheForceKeepsItsTorque) {
 TEST(ExamplesOptimal, WithoutLimitsTheChangeIsTheMinimumNormOne) {
   const fs::path dir = scratch_dir("min_norm");
   const fs::path none = dir / "none.yaml";
-  std::ofstream(none) << replace_once(slurp(kExamples + "/ur5e_wrist_limits.yaml"), "  force: [50, -50, 20]\n",
+  std::ofstream(none) << replace_once(read_file(kExamples + "/ur5e_wrist_limits.yaml"), "  force: [50, -50, 20]\n",
                                       "  force: [50, -50, 20]\n  torque_limit: none\n");
   const json j = solve_json(none.string());
   ASSERT_TRUE(j.contains("faults"));
@@ -876,7 +827,7 @@ struct UrdfCase {
 
 UrdfCase urdf_scenario(const fs::path& dir, const std::string& robot_line) {
   const std::string text = replace_once(
-      slurp(kExamples + "/ur5e_urdf_push.yaml"),
+      read_file(kExamples + "/ur5e_urdf_push.yaml"),
       "robot: {urdf: ../../../shared/robots/urdf/ur-noetic_ur5e.urdf, base: base, tip: tool0}", robot_line);
   const fs::path path = dir / "case.yaml";
   std::ofstream(path) << text;
@@ -926,7 +877,7 @@ TEST(ExamplesBadInput, UrdfWithMalformedXml) {
 TEST(ExamplesBadInput, NanInQ) {
   const fs::path dir = scratch_dir("nan_q");
   const fs::path path = dir / "case.yaml";
-  const std::string text = replace_once(slurp(kExamples + "/ur5e_wrist_limits.yaml"), "q: [0, -100, 100, -90, -90, 0]",
+  const std::string text = replace_once(read_file(kExamples + "/ur5e_wrist_limits.yaml"), "q: [0, -100, 100, -90, -90, 0]",
                                         "q: [0, -100, .nan, -90, -90, 0]");
   std::ofstream(path) << text;
   const fs::path out = dir / "out.csv";
