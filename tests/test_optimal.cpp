@@ -3,6 +3,7 @@
 // lexicographic choice against brute-force enumeration of active sets on small problems.
 #include "support/cooperation.hpp"
 
+#include "ftforce/paper.hpp"
 #include "ftforce/robots.hpp"
 #include "ftforce/solver.hpp"
 
@@ -249,6 +250,12 @@ TEST(Optimal, LexicographicChoiceEqualsBruteForceOnSmallProblems) {
       x[k] = opt.torque_change[j];
     }
     a.rightCols(m).setIdentity();
+    // The solver's rule: a joint whose column of Pk is rounding noise of P (norm <= 1e-13
+    // s_max(P)) keeps its torque. Without it, noise times a huge torque box is a "solution".
+    const double noise = 1e-13 * Eigen::JacobiSVD<Eigen::MatrixXd>(p).singularValues()(0);
+    for (int k = 0; k < h; ++k) {
+      if (a.col(k).norm() <= noise) lo[k] = hi[k] = 0.0;
+    }
     for (int i2 = 0; i2 < m; ++i2) {
       lo[h + i2] = c.state.human_min[i2] - c.state.human_force[i2];
       hi[h + i2] = c.state.human_max[i2] - c.state.human_force[i2];
@@ -284,25 +291,10 @@ TEST(Optimal, LexicographicChoiceEqualsBruteForceOnSmallProblems) {
 
 // --- Degenerate cases ---------------------------------------------------------------------
 
-Cooperation case_two_state() {
-  const double deg = std::numbers::pi / 180.0;
-  Cooperation c;
-  c.q.resize(6);
-  c.q << 25 * deg, 60 * deg, 10 * deg, 0, 0, 0;
-  c.manipulator_force.resize(3);
-  c.manipulator_force << 45, 70, 5;
-  c.human_force.resize(3);
-  c.human_force << 5, 10, 5;
-  c.human_min = TaskVector::Constant(3, -20);
-  c.human_max = TaskVector::Constant(3, 20);
-  return c;
-}
+// The paper's Case II (PUMA 560, arm joints 1-3, tool frame), from the library's own table.
+Cooperation case_two_state() { return paper::case_two().state; }
 
-ForceTask arm() {
-  ForceTask t;
-  t.joints = {0, 1, 2};
-  return t;
-}
+ForceTask arm() { return paper::case_two().task; }
 
 TEST(Optimal, EveryForceJointLockedIsTheClippedHuman) {
   Solver solver(robots::puma560(), arm());
