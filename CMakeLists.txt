@@ -30,6 +30,10 @@ find_package(CLI11 REQUIRED)
 if(FTFORCE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12 misreports std::regex internals as maybe-uninitialized under -fsanitize at -O1.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 # Fuzzing (clang only; fuzz/CMakeLists.txt checks): the whole library under ASan+UBSan with
 # libFuzzer's coverage instrumentation; the fuzz targets add -fsanitize=fuzzer at link time.

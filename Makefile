@@ -1,16 +1,17 @@
 # The two commands of the README, over CMake:
 #   make run   installs what is missing, builds, and runs the main job (the paper's case studies)
-#   make test  installs what is missing, builds, and runs the whole suite
-#   (make test-sanitize: the suite built with ASan + UBSan; not yet part of make test)
+#   make test  installs what is missing, builds, and runs the whole suite (also under ASan+UBSan,
+#              and the fuzz targets over their corpus)
 BUILD      ?= build
 BUILD_SAN  ?= build-sanitize
+BUILD_FUZZ ?= build-fuzz
 JOBS       ?= $(shell nproc)
 # Debian packages the build needs, by name (see README "Dependencies").
-DEPS := cmake make g++ libeigen3-dev liburdfdom-dev libyaml-cpp-dev \
+DEPS := cmake make g++ clang libclang-rt-14-dev libeigen3-dev liburdfdom-dev libyaml-cpp-dev \
         nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build run test test-fast test-sanitize clean
+.PHONY: all deps build run test test-fast test-sanitize test-fuzz bench clean
 
 all: build
 
@@ -37,11 +38,24 @@ test-fast: build
 # The suite again under AddressSanitizer + UndefinedBehaviorSanitizer (fewer random cases:
 # the property tests read FTFORCE_CASES_SCALE).
 test-sanitize: deps
-	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTFORCE_SANITIZE=ON -DFTFORCE_BUILD_BENCH=OFF
+	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+	  -DFTFORCE_SANITIZE=ON -DFTFORCE_EIGEN_NO_MALLOC=ON -DFTFORCE_BUILD_BENCH=OFF
 	cmake --build $(BUILD_SAN) -j $(JOBS)
 	cd $(BUILD_SAN) && FTFORCE_CASES_SCALE=0.1 ctest --output-on-failure -j $(JOBS)
 
-test: test-fast
+# (The sanitizer build keeps assertions on, -O1 without NDEBUG, so that Eigen's index checks
+# and its EIGEN_RUNTIME_NO_MALLOC guard on the solve path are live.)
+# libFuzzer targets (clang), run over their seed corpus only: seconds, not minutes.
+test-fuzz: deps
+	CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTFORCE_BUILD_FUZZ=ON \
+	  -DFTFORCE_BUILD_TESTS=OFF -DFTFORCE_BUILD_BENCH=OFF
+	cmake --build $(BUILD_FUZZ) -j $(JOBS)
+	cmake --build $(BUILD_FUZZ) --target fuzz-smoke
+
+test: test-fast test-sanitize test-fuzz
+
+bench: build
+	./$(BUILD)/bench/ftforce_bench --benchmark_repetitions=5
 
 clean:
-	rm -rf $(BUILD) $(BUILD_SAN)
+	rm -rf $(BUILD) $(BUILD_SAN) $(BUILD_FUZZ)
