@@ -279,8 +279,8 @@ std::string explain(const Solver& solver, const Cooperation& state, Status statu
     }
     case Status::InvalidInput:
       return std::string(to_string(status)) +
-             ": the solver rejected the input (a size, a value that is not finite, min > max, or a locked joint "
-             "outside the task's joints)" + where;
+             ": the solver rejected the input (a size, a value that is not finite, values so large that the "
+             "forces or torques overflow, min > max, or a locked joint outside the task's joints)" + where;
     case Status::NoState:
       return std::string(to_string(status)) + ": solve() ran before a successful set_state()" + where;
     default:
@@ -314,12 +314,23 @@ Report run(const Scenario& scenario) {
   return report;
 }
 
-std::string to_json(const Report& report, int indent) { return report_json(report).dump(indent) + "\n"; }
+namespace {
+
+// Names, sources and warnings are the input's bytes, not necessarily UTF-8 (yaml-cpp passes
+// them through, file names are Latin-1 at times); dump() would throw type_error 316 on
+// them. Invalid bytes become U+FFFD instead: the JSON stays valid and the rest exact.
+std::string dump(const Json& json, int indent) {
+  return json.dump(indent, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+}  // namespace
+
+std::string to_json(const Report& report, int indent) { return dump(report_json(report), indent); }
 
 std::string to_json(const std::vector<Report>& reports, int indent) {
   Json out = Json::array();
   for (const Report& r : reports) out.push_back(report_json(r));
-  return out.dump(indent) + "\n";
+  return dump(out, indent);
 }
 
 std::string to_table(const Report& r) {

@@ -6,7 +6,9 @@
 
 #include "ftforce/robots.hpp"
 #include "ftforce/urdf.hpp"
+#include "text.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -14,6 +16,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -30,13 +33,19 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDegree = std::numbers::pi / 180.0;
 
+using detail::in_quotes;
+using detail::printable;
+
+// The key path is the file's text (unknown keys included): escaped like quoted names. The
+// problem quotes names through in_quotes already; escaping it again changes nothing there
+// and keeps any other text (a URDF loader's message) on one line too.
 std::string format_message(const std::string& source, int line, const std::string& key,
                            const std::string& problem) {
-  std::string text = source;
+  std::string text = printable(source);
   if (line > 0) text += ":" + std::to_string(line);
   text += ": ";
-  if (!key.empty()) text += key + ": ";
-  return text + problem;
+  if (!key.empty()) text += printable(key) + ": ";
+  return text + printable(problem);
 }
 
 std::string join(const std::vector<std::string>& items, const std::string& separator = ", ") {
@@ -44,8 +53,6 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
   for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
   return out;
 }
-
-std::string in_quotes(const std::string& text) { return "'" + text + "'"; }
 
 // Shortest form that reads back as the same double, for messages.
 std::string number_text(double value) {
@@ -140,6 +147,73 @@ std::string describe(const YAML::Node& node) {
 // Quoted ('5', "5") or explicitly tagged !!str scalars are strings, never numbers.
 bool is_string_scalar(const YAML::Node& node) {
   return node.IsScalar() && (node.Tag() == "!" || node.Tag() == "tag:yaml.org,2002:str");
+}
+
+// ---- documents ----------------------------------------------------------------------------
+
+// Records where each document and its first node start; builds nothing.
+class DocumentMarks final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    start = mark;
+    first_node = mark;
+    seen_node = false;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+  YAML::Mark start;       // the document's first token (its "---" if it has one)
+  YAML::Mark first_node;  // its top node, where the old YAML::LoadAll nodes had their mark
+  bool seen_node = false;
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (!seen_node) first_node = mark;
+    seen_node = true;
+  }
+};
+
+struct DocumentCount {
+  std::size_t documents = 0;
+  int second_line = 0;    // 1-based line of the second document's top node, 0 unknown
+  bool stuck = false;     // yaml-cpp stopped making progress (see count_documents)
+  YAML::Mark stuck_at;
+};
+
+// How many documents the text holds, parsed without building nodes. Not YAML::LoadAll:
+// yaml-cpp 0.7 (Debian 12) loops there forever on a stray ',' outside a flow collection
+// (jbeder/yaml-cpp#1040): HandleNextDocument reports a null document without consuming the
+// token, again and again. A document that starts where the previous one started consumed
+// nothing, so the parser is stuck; every other document moves on, so the count is finite.
+DocumentCount count_documents(const std::string& text) {
+  DocumentCount count;
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentMarks marks;
+  std::optional<int> previous_start;
+  while (parser.HandleNextDocument(marks)) {
+    if (previous_start && marks.start.pos == *previous_start) {
+      count.stuck = true;
+      count.stuck_at = marks.start;
+      return count;
+    }
+    previous_start = marks.start.pos;
+    if (++count.documents == 2) count.second_line = marks.first_node.line >= 0 ? marks.first_node.line + 1 : 0;
+  }
+  return count;
 }
 
 enum class Infinity { None, Positive, Negative, Both };
@@ -731,25 +805,34 @@ void Parser::parse_faults(const Item& item, Scenario& s) {
 }
 
 Scenario Parser::parse(const std::string& yaml_text) {
-  std::vector<YAML::Node> documents;
+  const auto malformed = [this](const YAML::Mark& mark, const std::string& what) {
+    std::string problem = "malformed YAML: " + what;
+    if (mark.column >= 0) problem += " (column " + std::to_string(mark.column + 1) + ")";
+    fail(mark.line >= 0 ? mark.line + 1 : 0, "", problem);
+  };
+  DocumentCount count;
+  YAML::Node document;
   try {
-    documents = YAML::LoadAll(yaml_text);
+    count = count_documents(yaml_text);
+    if (count.stuck) {
+      const auto at = static_cast<std::size_t>(count.stuck_at.pos);
+      malformed(count.stuck_at,
+                at < yaml_text.size() ? "unexpected " + in_quotes(yaml_text.substr(at, 1)) : "unexpected text");
+    }
+    if (count.documents > 1) {
+      fail(count.second_line, "", "the file holds " + std::to_string(count.documents) +
+                                      " YAML documents (---); a scenario is exactly one");
+    }
+    if (count.documents == 1) document = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    const int line = e.mark.line >= 0 ? e.mark.line + 1 : 0;
-    std::string problem = "malformed YAML: " + e.msg;
-    if (e.mark.column >= 0) problem += " (column " + std::to_string(e.mark.column + 1) + ")";
-    fail(line, "", problem);
-  }
-  if (documents.size() > 1) {
-    fail(mark_line(documents[1]), "", "the file holds " + std::to_string(documents.size()) +
-                                          " YAML documents (---); a scenario is exactly one");
+    malformed(e.mark, e.msg);
   }
   Item root;
-  if (!documents.empty()) root.node = documents.front();
+  root.node = document;
   root.line = root.key_line = 0;
   const std::vector<std::string> top = {"robot",  "angle_unit", "q",          "task",   "manipulator",
                                         "human",  "faults",     "strategies", "prefer", "gravity"};
-  if (documents.empty() || root.node.IsNull()) {
+  if (count.documents == 0 || root.node.IsNull()) {
     fail(0, "", "the scenario is empty; it needs the keys robot, angle_unit, q, manipulator, human, faults");
   }
   root.line = root.key_line = mark_line(root.node);

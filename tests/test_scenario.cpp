@@ -2,6 +2,9 @@
 // and `ftforce solve` (apps/ftforce/cmd_solve.cpp): the paper's two cases parse into
 // exactly paper::case_one()/case_two(); the CLI reproduces Table 7; every kind of bad
 // scenario is one ScenarioError naming the line and the key; the CLI's error contract.
+#include "support/child.hpp"
+#include "support/cli.hpp"
+
 #include "ftforce/paper.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/robots.hpp"
@@ -10,9 +13,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -34,59 +34,11 @@ const std::string kExamples = kSource + "/examples/scenarios";
 
 // ---- helpers -----------------------------------------------------------------------------------
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using test::CliRun;
+using test::count_lines;
 
-fs::path scenario_scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ftforce_test_scenario_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs the CLI (no shell), stdout and stderr captured through files.
-CliRun run_ftforce(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const fs::path dir = scenario_scratch("run" + std::to_string(counter++));
-  const fs::path out_path = dir / "stdout", err_path = dir / "stderr";
-  std::vector<std::string> strings = {FTFORCE_CLI};
-  strings.insert(strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& s : strings) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int out_fd = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    const int err_fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    if (out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0) ::_exit(127);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  CliRun run;
-  int status = 0;
-  if (pid > 0 && ::waitpid(pid, &status, 0) == pid && WIFEXITED(status)) run.status = WEXITSTATUS(status);
-  run.out = slurp(out_path);
-  run.err = slurp(err_path);
-  fs::remove_all(dir);
-  return run;
-}
-
-int count_lines(const std::string& text) {
-  int lines = 0;
-  for (char c : text) lines += c == '\n' ? 1 : 0;
-  if (!text.empty() && text.back() != '\n') ++lines;
-  return lines;
-}
+// A fresh folder for one test's files.
+fs::path scenario_scratch(const std::string& name) { return test::scratch_dir("test_scenario_" + name); }
 
 // The Case II scenario as inline text; line numbers are used by the error tests.
 const std::string kBase =
@@ -181,7 +133,7 @@ TEST(ScenarioPaper, CaseOneRunReproducesTables3And4) {
 }
 
 TEST(ScenarioCli, PaperCaseTwoJsonMatchesTable7) {
-  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case2.yaml", "--format", "json"});
+  const CliRun run = test::run_cli({"solve", kExamples + "/paper_case2.yaml", "--format", "json"});
   ASSERT_EQ(run.status, 0) << run.err;
   const nlohmann::json j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j["robot"], "puma560");
@@ -221,7 +173,7 @@ TEST(ScenarioCli, PaperCaseTwoJsonMatchesTable7) {
 }
 
 TEST(ScenarioCli, JsonHasFullDoublePrecision) {
-  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case2.yaml", "--format", "json"});
+  const CliRun run = test::run_cli({"solve", kExamples + "/paper_case2.yaml", "--format", "json"});
   ASSERT_EQ(run.status, 0) << run.err;
   const nlohmann::json j = nlohmann::json::parse(run.out);
   const report::Report r = report::run(load_scenario_file(kExamples + "/paper_case2.yaml"));
@@ -231,7 +183,7 @@ TEST(ScenarioCli, JsonHasFullDoublePrecision) {
 }
 
 TEST(ScenarioCli, TableShowsLockedJointsUnitsAndFinalJump) {
-  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case2.yaml"});
+  const CliRun run = test::run_cli({"solve", kExamples + "/paper_case2.yaml"});
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("locked"), std::string::npos);
   EXPECT_NE(run.out.find("fx (N)"), std::string::npos);
@@ -244,7 +196,7 @@ TEST(ScenarioCli, TableShowsLockedJointsUnitsAndFinalJump) {
 TEST(ScenarioCli, CsvHasTheHeaderAndOneRowPerFaultAndStrategy) {
   const std::string path = kExamples + "/inline_dh_arm.yaml";
   const Scenario s = load_scenario_file(path);
-  const CliRun run = run_ftforce({"solve", path, "--format", "csv"});
+  const CliRun run = test::run_cli({"solve", path, "--format", "csv"});
   ASSERT_EQ(run.status, 0) << run.err;
   std::istringstream lines(run.out);
   std::string header;
@@ -269,10 +221,10 @@ TEST(ScenarioCli, CsvHasTheHeaderAndOneRowPerFaultAndStrategy) {
 TEST(ScenarioCli, OutputWritesTheFileAndNothingToStdout) {
   const fs::path dir = scenario_scratch("output_ok");
   const fs::path out = dir / "result.json";
-  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case1.yaml", "--format", "json", "--output", out.string()});
+  const CliRun run = test::run_cli({"solve", kExamples + "/paper_case1.yaml", "--format", "json", "--output", out.string()});
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_EQ(run.out, "");
-  const nlohmann::json j = nlohmann::json::parse(slurp(out));
+  const nlohmann::json j = nlohmann::json::parse(test::read_file(out));
   EXPECT_EQ(j["robot"], "planar3");
   fs::remove_all(dir);
 }
@@ -372,6 +324,7 @@ std::vector<BadScenario> bad_scenarios() {
       {"TorqueLimitWrongWord", edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque_limit: off\n"), 10,
        "manipulator.torque_limit", {"or none"}},
       {"TwoDocuments", kBase + "---\nrobot: planar3\n", 16, "", {"2 YAML documents"}},
+      {"ThreeDocuments", kBase + "---\nrobot: planar3\n---\nrobot: ur5e\n", 16, "", {"the file holds 3 YAML documents"}},
       {"EmptyDocument", "# nothing here\n", 0, "", {"the scenario is empty"}},
       {"TopLevelNotAMap", "- robot\n- q\n", 1, "", {"expected a map"}},
       {"InlineUnknownConvention",
@@ -465,6 +418,98 @@ TEST(ScenarioBadFile, LineNumbersCountFromTheFileStart) {
   fs::remove_all(dir);
 }
 
+// ---- bad input found by fuzzing (docs/testing.md, "Fuzzing") ------------------------------------
+
+// The ScenarioError message of parse(yaml), computed in a child process with a time limit
+// (support/child.hpp): for inputs that made yaml-cpp loop forever allocating. Else "no
+// error", or the other exception.
+std::string error_in_child(const std::string& yaml, unsigned seconds = 10) {
+  return test::in_child(
+      [&]() -> std::string {
+        try {
+          (void)parse(yaml);
+        } catch (const ScenarioError& e) {
+          return e.what();
+        } catch (const std::exception& e) {
+          return std::string("another exception: ") + e.what();
+        }
+        return "no error";
+      },
+      seconds);
+}
+
+TEST(ScenarioBadFile, StrayCommaIsMalformedYamlNotAHang) {
+  // Finding 1: yaml-cpp 0.7's LoadAll pushed null documents forever on a ',' outside a flow
+  // collection (jbeder/yaml-cpp#1040); the parser counts documents itself and stops there.
+  EXPECT_EQ(error_in_child(",\n"), "case.yaml:1: malformed YAML: unexpected ',' (column 1)");
+  EXPECT_EQ(error_in_child("[a, b],\n"), "case.yaml:1: malformed YAML: unexpected ',' (column 7)");
+  EXPECT_EQ(error_in_child(kBase + "---\n,\n"), "case.yaml:16: malformed YAML: unexpected ',' (column 1)");
+  // Inside a map yaml-cpp itself says what is wrong.
+  EXPECT_EQ(error_in_child(edit("robot: puma560\n", "robot: puma560\n,\n")),
+            "case.yaml:2: malformed YAML: end of map not found (column 1)");
+}
+
+TEST(ScenarioBadFile, ControlCharactersInKeysAndNamesAreEscaped) {
+  // Finding 5: a quoted key or name may hold any character; what() stays one line, with
+  // control characters escaped. key() keeps the key as the file wrote it.
+  try {
+    (void)parse(edit("angle_unit: deg\n", "\"ang\\nle\": deg\nangle_unit: deg\n"));
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.find_first_of("\r\n"), std::string::npos) << message;
+    EXPECT_EQ(message.rfind("case.yaml:2: ang\\nle: unknown key 'ang\\nle' ", 0), 0u) << message;
+    EXPECT_EQ(e.key(), "ang\nle");
+  }
+  try {
+    (void)parse(edit("  - [2]", "  - [\"el\\x01bow\\t\"]"));
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("case.yaml:14: faults[0][0]: no joint 'el\\x01bow\\t' in robot 'puma560'", 0),
+              0u)
+        << e.what();
+  }
+}
+
+// A one-joint inline robot whose name holds the byte 0x99 (not UTF-8).
+const std::string kNotUtf8 =
+    "robot: {name: \"arm-\x99\", convention: standard, joints: [{type: revolute, a: 1, alpha: 0, d: 0}]}\n"
+    "angle_unit: rad\nq: [0.5]\ntask: {components: [fy]}\nmanipulator: {force: [1]}\n"
+    "human: {force: [0], limit: none}\nfaults: [[1]]\n";
+
+TEST(ScenarioRun, JsonReplacesBytesThatAreNotUtf8) {
+  // Finding 2: dump() threw nlohmann type_error 316 on the name (and on a Latin-1 file name).
+  const report::Report r = report::run(load_scenario_string(kNotUtf8, "caf\xe9.yaml", kExamples));
+  std::string one, both;
+  ASSERT_NO_THROW(one = report::to_json(r));
+  ASSERT_NO_THROW(both = report::to_json(std::vector<report::Report>{r, r}));
+  const nlohmann::json j = nlohmann::json::parse(one);
+  EXPECT_EQ(j["robot"], "arm-\xef\xbf\xbd");  // U+FFFD
+  EXPECT_EQ(j["source"], "caf\xef\xbf\xbd.yaml");
+  EXPECT_EQ(nlohmann::json::parse(both).size(), 2u);
+  EXPECT_EQ(r.robot, "arm-\x99");  // the report itself keeps the bytes (the table and CSV print them)
+}
+
+TEST(ScenarioCli, JsonOfANameThatIsNotUtf8ExitsZero) {
+  const fs::path dir = scenario_scratch("not_utf8");
+  const fs::path scenario = dir / "arm.yaml";
+  std::ofstream(scenario) << kNotUtf8;
+  const CliRun run = test::run_cli({"solve", scenario.string(), "--format", "json"});
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  EXPECT_EQ(nlohmann::json::parse(run.out)["robot"], "arm-\xef\xbf\xbd");
+  // `ftforce kinematics --urdf` prints a URDF's names the same way (apps/ftforce/cmd_kinematics.cpp).
+  const fs::path urdf = dir / "arm.urdf";
+  std::ofstream(urdf) << "<robot name=\"arm-\x99\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j\x99\" "
+                         "type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>";
+  const CliRun kinematics = test::run_cli({"kinematics", "--urdf", urdf.string(), "--q", "0.1", "--format", "json"});
+  EXPECT_EQ(kinematics.status, 0) << kinematics.err;
+  const nlohmann::json k = nlohmann::json::parse(kinematics.out);
+  EXPECT_EQ(k["robot"], "arm-\xef\xbf\xbd");
+  EXPECT_EQ(k["joint_names"], nlohmann::json({"j\xef\xbf\xbd"}));
+  fs::remove_all(dir);
+}
+
 // ---- the CLI on bad input ----------------------------------------------------------------------
 
 TEST(ScenarioCli, BadScenarioExitsTwoWithOneLineAndNoOutput) {
@@ -475,7 +520,7 @@ TEST(ScenarioCli, BadScenarioExitsTwoWithOneLineAndNoOutput) {
   for (const bool to_file : {false, true}) {
     std::vector<std::string> args = {"solve", scenario.string(), "--format", "json"};
     if (to_file) args.insert(args.end(), {"--output", out.string()});
-    const CliRun run = run_ftforce(args);
+    const CliRun run = test::run_cli(args);
     EXPECT_EQ(run.status, 2);
     EXPECT_EQ(run.out, "");
     EXPECT_EQ(count_lines(run.err), 1) << run.err;
@@ -492,7 +537,7 @@ TEST(ScenarioCli, InfeasibleBeforeFaultExitsTwoNamingTheComponent) {
   const fs::path scenario = dir / "infeasible.yaml";
   std::ofstream(scenario) << edit("  force: [5, 10, 5]", "  force: [5, 25, 5]");
   const fs::path out = dir / "result.csv";
-  const CliRun run = run_ftforce({"solve", scenario.string(), "--format", "csv", "--output", out.string()});
+  const CliRun run = test::run_cli({"solve", scenario.string(), "--format", "csv", "--output", out.string()});
   EXPECT_EQ(run.status, 2);
   EXPECT_EQ(run.out, "");
   EXPECT_EQ(count_lines(run.err), 1) << run.err;
@@ -504,7 +549,7 @@ TEST(ScenarioCli, InfeasibleBeforeFaultExitsTwoNamingTheComponent) {
 }
 
 TEST(ScenarioCli, MissingScenarioFileExitsTwo) {
-  const CliRun run = run_ftforce({"solve", "/nonexistent/scenario.yaml"});
+  const CliRun run = test::run_cli({"solve", "/nonexistent/scenario.yaml"});
   EXPECT_EQ(run.status, 2);
   EXPECT_EQ(run.out, "");
   EXPECT_EQ(count_lines(run.err), 1) << run.err;
@@ -512,7 +557,7 @@ TEST(ScenarioCli, MissingScenarioFileExitsTwo) {
 }
 
 TEST(ScenarioCli, UnknownFormatExitsTwo) {
-  const CliRun run = run_ftforce({"solve", kExamples + "/paper_case1.yaml", "--format", "xml"});
+  const CliRun run = test::run_cli({"solve", kExamples + "/paper_case1.yaml", "--format", "xml"});
   EXPECT_EQ(run.status, 2);
   EXPECT_EQ(run.out, "");
   EXPECT_EQ(count_lines(run.err), 1) << run.err;

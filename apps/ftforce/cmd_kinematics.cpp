@@ -76,7 +76,9 @@ std::string render_json(const Chain& chain, const KinematicsResult& r) {
   out["tool_pose"] = {{"position", json_vector(r.tool.translation())}, {"rotation", json_rows(r.tool.linear())}};
   out["jacobian"] = json_rows(r.jacobian);
   out["gravity_torque"] = r.gravity ? json_vector(*r.gravity) : nlohmann::ordered_json(nullptr);
-  return out.dump(2) + "\n";
+  // A URDF's robot and joint names need not be UTF-8: invalid bytes become U+FFFD (the
+  // default handler would throw type_error 316).
+  return out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 // One table row: a label column, then right-aligned numbers.

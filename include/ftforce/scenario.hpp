@@ -22,7 +22,9 @@ namespace ftforce {
 /// A scenario that cannot be used. what() is one line:
 /// "<source>:<line>: <key path>: <problem>", or "<source>: <key path>: <problem>" where the
 /// line is not known (a missing top-level key, an unreadable file). Key paths name list
-/// entries by 0-based position: `task.joints[2]` is the third entry.
+/// entries by 0-based position: `task.joints[2]` is the third entry. Control characters
+/// the file put in names or keys appear escaped in what() (a newline as `\n`, other bytes
+/// below 0x20 and 0x7f as `\xNN`); source() and key() keep them unescaped.
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(std::string source, int line, std::string key, std::string problem);
