@@ -1,5 +1,6 @@
 // urdf.cpp — a serial Chain from URDF through urdfdom (see urdf.hpp for the rules).
 #include "ftforce/urdf.hpp"
+#include "text.hpp"
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
@@ -8,13 +9,16 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <locale>
 #include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
 namespace ftforce::urdf {
@@ -25,15 +29,17 @@ using JointPtr = ::urdf::JointConstSharedPtr;
 
 // ---- messages -------------------------------------------------------------------------------
 
+using detail::in_quotes;
+using detail::printable;
+
+// The whole message is escaped: names also reach it unquoted (lists of links and joints).
 [[noreturn]] void fail_read(const std::string& source, const std::string& what) {
-  throw std::runtime_error(source + ": " + what);
+  throw std::runtime_error(printable(source + ": " + what));
 }
 
 [[noreturn]] void fail_model(const std::string& source, const std::string& what) {
-  throw std::invalid_argument(source + ": " + what);
+  throw std::invalid_argument(printable(source + ": " + what));
 }
-
-std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
 
 std::string join(const std::vector<std::string>& items, const std::string& sep = ", ") {
   std::string out;
@@ -112,6 +118,99 @@ struct Parsed {
   std::vector<std::string> parser_warnings;    // what urdfdom logged as warnings
 };
 
+// urdfdom (Debian's 3.0) builds some messages with an attribute value in them ("Inertial:
+// mass [...] is not a float", "Unable to parse component [...] to a double") and hands
+// that text to console_bridge as the printf format: a '%' there reads, and "%n" writes,
+// through garbage pointers. So no attribute value with a '%' reaches urdfdom.
+void refuse_percent_signs(const TiXmlDocument& document, const std::string& source) {
+  std::vector<const TiXmlElement*> pending;  // depth first, in document order
+  const auto push_children = [&pending](const TiXmlNode& parent) {
+    const std::size_t first = pending.size();
+    for (const TiXmlElement* e = parent.FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+      pending.push_back(e);
+    }
+    std::reverse(pending.begin() + static_cast<std::ptrdiff_t>(first), pending.end());
+  };
+  push_children(document);
+  while (!pending.empty()) {
+    const TiXmlElement* element = pending.back();
+    pending.pop_back();
+    for (const TiXmlAttribute* a = element->FirstAttribute(); a != nullptr; a = a->Next()) {
+      if (std::string_view(a->Value()).find('%') == std::string_view::npos) continue;
+      fail_read(source, "attribute " + in_quotes(a->Name()) + " of <" + element->ValueStr() + "> (line " +
+                            std::to_string(a->Row() > 0 ? a->Row() : element->Row()) +
+                            ") contains '%'; refused, because urdfdom would use it as a printf format");
+    }
+    push_children(*element);
+  }
+}
+
+// A <mass> must be a finite number >= 0. urdfdom accepts a negative one, and one it cannot
+// read ("nan", "inf", "1e999") it logs and then keeps as 0 kg. Read as urdfdom reads it
+// (the classic locale, the whole text), so that the numbers it accepts are the same.
+void check_masses(const TiXmlElement& robot, const std::string& source) {
+  for (const TiXmlElement* link = robot.FirstChildElement("link"); link != nullptr;
+       link = link->NextSiblingElement("link")) {
+    const TiXmlElement* inertial = link->FirstChildElement("inertial");
+    const TiXmlElement* mass = inertial != nullptr ? inertial->FirstChildElement("mass") : nullptr;
+    const char* value = mass != nullptr ? mass->Attribute("value") : nullptr;
+    if (value == nullptr) continue;
+    const char* name = link->Attribute("name");
+    const std::string which = "link " + in_quotes(name != nullptr ? name : "") + " (line " +
+                              std::to_string(mass->Row()) + ")";
+    std::istringstream in{std::string(value)};
+    in.imbue(std::locale::classic());
+    double kg = 0.0;
+    in >> kg;
+    if (in.fail() || !in.eof() || !std::isfinite(kg)) {
+      fail_model(source, which + " has <mass value=\"" + std::string(value) +
+                             "\">, which is not a finite number (urdfdom would take it as 0 kg)");
+    }
+    if (kg < 0.0) fail_model(source, which + " has a negative <mass> (" + format_double(kg) + " kg)");
+  }
+}
+
+// urdfdom accepts links that hang off a joint cycle (root -> x, and b -> c -> b, or a joint
+// whose parent is its child: every link but the root has a parent), and a link that is the
+// child of two joints; the walks of the Loader would then not end (or take exponential
+// time). A URDF is a tree: every link is reached from the root exactly once.
+void check_tree(const ::urdf::ModelInterface& model, const std::string& source) {
+  const LinkPtr root = model.getRoot();
+  if (!root) return;  // the Loader says so
+  std::map<std::string, std::string> reached_by;  // link -> the joint it was reached through
+  reached_by[root->name] = "";
+  std::vector<LinkPtr> pending = {root};
+  while (!pending.empty()) {
+    const LinkPtr link = pending.back();
+    pending.pop_back();
+    for (const auto& joint : link->child_joints) {
+      const auto child = model.links_.find(joint->child_link_name);
+      if (child == model.links_.end()) continue;
+      const auto [at, first] = reached_by.emplace(child->first, joint->name);
+      if (!first) {
+        fail_read(source, "not a valid URDF: link " + in_quotes(child->first) + " is the child of two joints, " +
+                              in_quotes(at->second) + " and " + in_quotes(joint->name) + " (a URDF is a tree)");
+      }
+      pending.push_back(child->second);
+    }
+  }
+  std::vector<std::string> unreached;
+  for (const auto& [name, link] : model.links_) {
+    if (reached_by.count(name) != 0) continue;
+    if (unreached.size() == 12) {
+      unreached.push_back("... " + std::to_string(model.links_.size() - reached_by.size()) + " in all");
+      break;
+    }
+    unreached.push_back(name);
+  }
+  if (!unreached.empty()) {
+    fail_read(source, std::string("not a valid URDF: ") + (unreached.size() == 1 ? "link " : "links ") +
+                          join(unreached) + (unreached.size() == 1 ? " is" : " are") +
+                          " not connected to the root link " + in_quotes(root->name) +
+                          " (a joint cycle, or a joint whose parent is its child)");
+  }
+}
+
 // URDF requires a <limit> on revolute and prismatic joints and urdfdom refuses a file
 // without one, but published files (Drake's benchmark iiwa) omit it. Parse the text with
 // urdfdom's own XML library first, give such joints a placeholder <limit effort="0"
@@ -128,9 +227,11 @@ Parsed parse(const std::string& xml, const std::string& source) {
     }
     fail_read(source, what);
   }
+  refuse_percent_signs(document, source);
   Parsed parsed;
   std::string text = xml;
   if (TiXmlElement* robot = document.RootElement(); robot != nullptr && robot->ValueStr() == "robot") {
+    check_masses(*robot, source);
     for (TiXmlElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
          joint = joint->NextSiblingElement("joint")) {
       const char* type = joint->Attribute("type");
@@ -174,6 +275,7 @@ Parsed parse(const std::string& xml, const std::string& source) {
     }
     fail_read(source, what);
   }
+  check_tree(*parsed.model, source);
   for (const std::string& warning : capture.warnings) parsed.parser_warnings.push_back("urdfdom: " + warning);
   return parsed;
 }
@@ -354,6 +456,7 @@ class Loader {
     try {
       Chain chain(name, std::move(joints), Transform::Identity(), pending,
                   "URDF " + source_ + ": " + base->name + " -> " + tip->name);
+      for (std::string& warning : warnings_) warning = printable(warning);  // one line each
       return LoadReport{std::move(chain), warnings_, base->name, tip->name};
     } catch (const std::invalid_argument& e) {
       fail_model(source_, e.what());
@@ -374,42 +477,55 @@ class Loader {
 
   LinkPtr child(const ::urdf::Joint& joint) const { return link(joint.child_link_name); }
 
-  static std::vector<LinkPtr> to_root(LinkPtr link) {
+  // parse() has checked that the links form a tree, so the walks below end; each is still
+  // bounded by the number of links (a walk longer than that would be going round a cycle).
+  void check_depth(std::size_t steps) const {
+    if (steps > model_.links_.size()) fail_model(source_, "the links do not form a tree (a joint cycle)");
+  }
+
+  std::vector<LinkPtr> to_root(LinkPtr link) const {
     std::vector<LinkPtr> path;
     while (link) {
+      check_depth(path.size());
       path.push_back(link);
       link = link->getParent();
     }
     return path;
   }
 
-  void leaves(const LinkPtr& from, std::vector<std::string>& out) const {
+  void leaves(const LinkPtr& from, std::vector<std::string>& out, std::size_t depth = 0) const {
+    check_depth(depth);
     if (from->child_joints.empty()) out.push_back(from->name);
     for (const auto& joint : from->child_joints) {
-      if (LinkPtr next = child(*joint)) leaves(next, out);
+      if (LinkPtr next = child(*joint)) leaves(next, out, depth + 1);
     }
   }
 
   // Non-fixed joints reachable from `from` through fixed joints only; `rigid` gets the
   // links passed on the way (`from` included).
-  void next_moving(const LinkPtr& from, std::vector<JointPtr>& out, std::vector<std::string>& rigid) const {
+  void next_moving(const LinkPtr& from, std::vector<JointPtr>& out, std::vector<std::string>& rigid,
+                   std::size_t depth = 0) const {
+    check_depth(depth);
     rigid.push_back(from->name);
     for (const auto& joint : from->child_joints) {
       if (!is_fixed(*joint)) {
         out.push_back(joint);
       } else if (LinkPtr next = child(*joint)) {
-        next_moving(next, out, rigid);
+        next_moving(next, out, rigid, depth + 1);
       }
     }
   }
 
   std::string default_tip(const LinkPtr& base) {
     LinkPtr current = base;  // the top of the base link's rigid body
-    while (current->parent_joint && is_fixed(*current->parent_joint) && current->getParent()) {
+    for (std::size_t steps = 0; current->parent_joint && is_fixed(*current->parent_joint) && current->getParent();
+         ++steps) {
+      check_depth(steps);
       current = current->getParent();
     }
     bool any = false;
-    for (;;) {
+    for (std::size_t steps = 0;; ++steps) {
+      check_depth(steps);
       std::vector<JointPtr> next;
       std::vector<std::string> rigid;
       next_moving(current, next, rigid);
@@ -432,7 +548,8 @@ class Loader {
     }
     // The fixed frames after the last moving joint: take their leaf if they are one path.
     LinkPtr end = current;
-    while (end->child_joints.size() == 1) {
+    for (std::size_t steps = 0; end->child_joints.size() == 1; ++steps) {
+      check_depth(steps);
       LinkPtr next = child(*end->child_joints.front());
       if (!next) break;
       end = next;
@@ -448,12 +565,16 @@ class Loader {
   Joint make_joint(const ::urdf::Joint& in, const Transform& before_axis, std::vector<std::string>& no_limit,
                    std::vector<std::string>& zero_effort) const {
     const Eigen::Vector3d axis(in.axis.x, in.axis.y, in.axis.z);
-    const double norm = axis.norm();
-    if (!std::isfinite(norm) || norm < 1e-12) {
+    // Only the direction counts. norm() squares the components (1e-200 underflows to 0,
+    // 1e200 overflows), so scale by the largest one first, as stableNorm() does: any finite
+    // axis that is not exactly zero has a direction.
+    const double largest = axis.allFinite() ? axis.cwiseAbs().maxCoeff() : 0.0;
+    if (!(largest > 0.0)) {
       fail_model(source_, "joint " + in_quotes(in.name) + " has a zero or invalid <axis> (" + format_double(axis.x()) +
                               " " + format_double(axis.y()) + " " + format_double(axis.z()) + ")");
     }
-    const Eigen::Matrix3d align = align_z_to(axis / norm);
+    const Eigen::Vector3d scaled = axis / largest;  // largest component +-1, norm in [1, sqrt 3]
+    const Eigen::Matrix3d align = align_z_to(scaled / scaled.norm());
     Joint joint;
     joint.name = in.name;
     joint.type = in.type == ::urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
@@ -492,7 +613,8 @@ class Loader {
   // joint's side). Links beyond other moving joints are left out and reported.
   void collect_body(const LinkPtr& from, const Transform& to_body, const JointPtr& next_chain_joint,
                     std::vector<MassPart>& parts, bool& has_data,
-                    std::vector<std::pair<std::string, double>>& left_out) const {
+                    std::vector<std::pair<std::string, double>>& left_out, std::size_t depth = 0) const {
+    check_depth(depth);
     if (from->inertial) {
       has_data = true;
       const ::urdf::Inertial& in = *from->inertial;
@@ -509,17 +631,18 @@ class Loader {
       if (!next || joint == next_chain_joint) continue;
       if (is_fixed(*joint)) {
         collect_body(next, to_body * to_transform(joint->parent_to_joint_origin_transform), next_chain_joint,
-                     parts, has_data, left_out);
+                     parts, has_data, left_out, depth + 1);
       } else {
         left_out.emplace_back(joint->name, subtree_mass(next));
       }
     }
   }
 
-  double subtree_mass(const LinkPtr& from) const {
+  double subtree_mass(const LinkPtr& from, std::size_t depth = 0) const {
+    check_depth(depth);
     double mass = from->inertial ? from->inertial->mass : 0.0;
     for (const auto& joint : from->child_joints) {
-      if (LinkPtr next = child(*joint)) mass += subtree_mass(next);
+      if (LinkPtr next = child(*joint)) mass += subtree_mass(next, depth + 1);
     }
     return mass;
   }

@@ -1,5 +1,7 @@
 // test_urdf.cpp — URDF loading (ftforce/urdf.hpp) against the built-in robots, against an
 // independent forward pass over the raw urdfdom tree, and its error messages.
+#include "support/child.hpp"
+
 #include "ftforce/kinematics.hpp"
 #include "ftforce/robots.hpp"
 #include "ftforce/urdf.hpp"
@@ -7,7 +9,10 @@
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
 
+
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <map>
@@ -177,6 +182,27 @@ std::string message_of(const std::function<void()>& action) {
   }
   ADD_FAILURE() << "did not throw";
   return {};
+}
+
+// What `action` throws, computed in a child process with a time limit (support/child.hpp):
+// "runtime_error: <what()>", "invalid_argument: <what()>", "no exception", or how the child
+// died. For inputs that used to hang the loader (joint cycles) or crash inside urdfdom ('%'
+// in a value).
+std::string outcome_in_child(const std::function<void()>& action, unsigned seconds = 10) {
+  return ftforce::test::in_child(
+      [&]() -> std::string {
+        try {
+          action();
+        } catch (const std::invalid_argument& e) {
+          return std::string("invalid_argument: ") + e.what();
+        } catch (const std::runtime_error& e) {
+          return std::string("runtime_error: ") + e.what();
+        } catch (const std::exception& e) {
+          return std::string("another exception: ") + e.what();
+        }
+        return "no exception";
+      },
+      seconds);
 }
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << "in: " << (text)
@@ -606,6 +632,115 @@ TEST(UrdfErrors, OnlyFixedJoints) {
   const std::string xml = robot(link("a") + link("b") + joint("weld", "fixed", "a", "b", "", ""));
   const std::string message = message_of<std::invalid_argument>([&] { (void)fu::load_string(xml, {"a", "b"}); });
   EXPECT_CONTAINS(message, "no moving joint");
+}
+
+// ---- bad input found by fuzzing (docs/testing.md, "Fuzzing") ----
+
+const std::string kCycleNote = " (a joint cycle, or a joint whose parent is its child)";
+
+TEST(UrdfErrors, LinksOnAJointCycleAreRefusedNamingThem) {
+  // Finding 3: urdfdom accepts root -> x beside b -> c -> b (every link but the root has a
+  // parent); the loader followed c's parents forever, for any tip.
+  const std::string cycle = robot(link("root") + link("x") + link("b") + link("c") + joint("rx", "revolute", "root", "x") +
+                                  joint("bc", "revolute", "b", "c") + joint("cb", "fixed", "c", "b", "", ""));
+  for (const char* tip : {"", "c", "x"}) {
+    EXPECT_EQ(outcome_in_child([&] { (void)fu::load_string(cycle, {"", tip}, "cycle.urdf"); }),
+              "runtime_error: cycle.urdf: not a valid URDF: links b, c are not connected to the root link 'root'" +
+                  kCycleNote)
+        << "tip '" << tip << "'";
+  }
+  // A joint whose parent is its child.
+  const std::string self = robot(link("base") + link("a") + link("t") + joint("j1", "continuous", "base", "a", "1 0 0", "") +
+                                 joint("loop", "continuous", "t", "t", "1 0 0", ""));
+  EXPECT_EQ(outcome_in_child([&] { (void)fu::load_string(self, {"", "t"}, "loop.urdf"); }),
+            "runtime_error: loop.urdf: not a valid URDF: link t is not connected to the root link 'base'" + kCycleNote);
+}
+
+TEST(UrdfErrors, LinkThatIsTheChildOfTwoJointsIsRefused) {
+  // urdfdom keeps the last parent; the walks down the tree met x twice (exponential time for
+  // a ladder of such diamonds).
+  const std::string xml = robot(link("root") + link("x") + link("y") + joint("j1", "fixed", "root", "x", "", "") +
+                                joint("j2", "fixed", "root", "y", "", "") + joint("j3", "revolute", "y", "x"));
+  const std::string message = message_of<std::runtime_error>([&] { (void)fu::load_string(xml, {}, "two.urdf"); });
+  EXPECT_EQ(message, "two.urdf: not a valid URDF: link 'x' is the child of two joints, 'j1' and 'j3' (a URDF is a tree)");
+}
+
+TEST(UrdfErrors, ControlCharactersInNamesAreEscaped) {
+  // Finding 5: names are the file's text, and &#10; is a newline; every message and warning
+  // stays one line, the names escaped (\n, \t, \xNN).
+  const std::string branch = robot(link("root") + link("a&#10;left") + link("b&#10;right") +
+                                   joint("ja", "revolute", "root", "a&#10;left") +
+                                   joint("jb", "revolute", "root", "b&#10;right"));
+  const std::string message = message_of<std::invalid_argument>([&] { (void)fu::load_string(branch, {}, "names.urdf"); });
+  EXPECT_EQ(message.find_first_of("\r\n"), std::string::npos) << message;
+  EXPECT_CONTAINS(message, "candidate tip links: a\\nleft, b\\nright;");
+  const std::string tip = message_of<std::invalid_argument>([&] { (void)fu::load_string(branch, {"", "a\tleft\x01"}); });
+  EXPECT_CONTAINS(tip, "unknown tip link 'a\\tleft\\x01'");
+  // A warning that names a joint (no <limit>).
+  const fu::LoadReport report =
+      fu::load_string(robot(link("a") + link("b") + joint("j&#10;1", "revolute", "a", "b", "0 0 1", "")));
+  EXPECT_TRUE(has_warning(report, "joint j\\n1 has no <limit>")) << warnings_text(report);
+  for (const std::string& w : report.warnings) EXPECT_EQ(w.find('\n'), std::string::npos) << w;
+  EXPECT_EQ(report.chain.joint(0).name, "j\n1");  // the name itself is kept
+}
+
+TEST(UrdfJoints, TinyAndHugeAxesKeepTheirDirection) {
+  // Finding 7: the axis was normalised by norm(), which underflows for 1e-200 (refused as
+  // zero) and overflows for 1e200. Only the direction counts.
+  const auto chain_with_axis = [](const std::string& axis) {
+    return fu::load_string(robot(link("a") + link("b") + joint("j", "revolute", "a", "b", axis))).chain;
+  };
+  const std::vector<std::pair<std::string, std::string>> same = {
+      {"1e-200 0 0", "1 0 0"}, {"1e200 0 0", "1 0 0"},     {"5e-324 0 0", "1 0 0"},
+      {"0 -1.7e308 0", "0 -1 0"}, {"1e-200 1e-200 0", "1 1 0"}, {"0 -3e200 4e200", "0 -3 4"}};
+  for (const auto& [extreme, plain] : same) {
+    const Chain a = chain_with_axis(extreme), b = chain_with_axis(plain);
+    EXPECT_TRUE((a.joint(0).before.matrix().array() == b.joint(0).before.matrix().array()).all())
+        << extreme << "\n" << a.joint(0).before.matrix() << "\n" << b.joint(0).before.matrix();
+    EXPECT_TRUE((a.joint(0).after.matrix().array() == b.joint(0).after.matrix().array()).all()) << extreme;
+  }
+}
+
+TEST(UrdfErrors, NegativeOrUnreadableMassNamesTheLink) {
+  // Finding 7: a link of -4 kg welded to one of 5 kg made a 1 kg body with its centre of mass
+  // 4 m away; urdfdom keeps a mass it cannot read ("nan", "1e999") as 0 kg.
+  const auto with_mass = [](const std::string& value) {
+    const std::string inertia = "<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>";
+    return robot(link("a") + "<link name=\"b\"><inertial><mass value=\"5\"/>" + inertia + "</inertial></link>" +
+                 "<link name=\"c\"><inertial><origin xyz=\"1 0 0\"/><mass value=\"" + value + "\"/>" + inertia +
+                 "</inertial></link>" + joint("j", "revolute", "a", "b") + joint("weld", "fixed", "b", "c", "", ""));
+  };
+  EXPECT_DOUBLE_EQ(fu::load_string(with_mass("4"), {"a", "b"}).chain.joint(0).inertial->mass, 9.0);
+  EXPECT_DOUBLE_EQ(fu::load_string(with_mass("0"), {"a", "b"}).chain.joint(0).inertial->mass, 5.0);
+  EXPECT_EQ(message_of<std::invalid_argument>([&] { (void)fu::load_string(with_mass("-4"), {"a", "b"}, "m.urdf"); }),
+            "m.urdf: link 'c' (line 2) has a negative <mass> (-4 kg)");
+  for (const char* value : {"nan", "inf", "-inf", "1e999", "abc", " 2 "}) {
+    const std::string message =
+        message_of<std::invalid_argument>([&] { (void)fu::load_string(with_mass(value), {"a", "b"}, "m.urdf"); });
+    EXPECT_EQ(message, "m.urdf: link 'c' (line 2) has <mass value=\"" + std::string(value) +
+                           "\">, which is not a finite number (urdfdom would take it as 0 kg)");
+  }
+}
+
+TEST(UrdfErrors, PercentInAnAttributeValueIsRefused) {
+  // Finding 8: urdfdom hands some values to printf as the format (a malformed <mass value>
+  // or <origin xyz>): "%s" read and "%n" wrote through garbage pointers (SIGSEGV).
+  const std::string mass =
+      "<robot name=\"r\"><link name=\"base\"/><link name=\"a\"><inertial><mass "
+      "value=\"%s%s%s%s%s%s%s%s%s%s%s%s%s%s%s%s\"/></inertial></link><joint name=\"j\" type=\"continuous\">"
+      "<parent link=\"base\"/><child link=\"a\"/></joint></robot>";
+  const std::string refused = "; refused, because urdfdom would use it as a printf format";
+  EXPECT_EQ(outcome_in_child([&] { (void)fu::load_string(mass, {}, "format.urdf"); }),
+            "runtime_error: format.urdf: attribute 'value' of <mass> (line 1) contains '%'" + refused);
+  // Anywhere (a <visual> origin), and written as a character reference.
+  for (const char* xyz : {"0 %n 0", "0 &#37;n 0"}) {
+    const std::string visual = robot(link("a") + "<link name=\"b\"><visual><origin xyz=\"" + xyz +
+                                     "\"/><geometry><box size=\"1 1 1\"/></geometry></visual></link>" +
+                                     joint("j", "revolute", "a", "b"));
+    EXPECT_EQ(outcome_in_child([&] { (void)fu::load_string(visual, {}, "visual.urdf"); }),
+              "runtime_error: visual.urdf: attribute 'xyz' of <origin> (line 2) contains '%'" + refused)
+        << xyz;
+  }
 }
 
 }  // namespace

@@ -13,7 +13,8 @@
 //   * Every joint's motion frame has its z axis along the (normalised) URDF axis:
 //     before = (folded fixed transforms) * origin * R_align, after = R_align^T, where
 //     R_align maps z onto the axis. So the link frame of joint i is exactly the URDF child
-//     link frame. A zero axis is an error.
+//     link frame. A zero axis is an error; any other finite one is a direction, however
+//     small or large its components.
 //   * Limits: lower/upper -> q_min/q_max for revolute and prismatic joints (continuous:
 //     none); effort -> torque_min = -effort, torque_max = effort. effort="0" (published
 //     files use it for "unspecified") gives no torque limit and a warning. A revolute or
@@ -22,7 +23,8 @@
 //   * Inertials: each moving joint's body is its child link plus every link attached to
 //     it by fixed joints only (e.g. panda_link8 and panda_hand after panda_joint7). Their
 //     <inertial>s are merged in the child link frame (mass-weighted centre of mass,
-//     parallel-axis theorem); links of a body without <inertial> count as massless. If a
+//     parallel-axis theorem); links of a body without <inertial> count as massless. A
+//     <mass> (of any link) must be a finite number >= 0 as urdfdom reads it. If a
 //     body has no <inertial> at all, the chain gets no inertials (Chain::has_inertials()
 //     is false) and a warning says so. Mass beyond moving joints that are not on the path
 //     (fingers, links beyond the tip) is not included; a warning names those joints.
@@ -45,8 +47,13 @@
 //
 // Errors are one line naming the source (the file path or `source_name`) and the problem:
 // std::runtime_error for a file that is missing or unreadable or whose XML or URDF does
-// not parse; std::invalid_argument for a request the model cannot satisfy (unknown link,
-// no path, more than kMaxDof moving joints, an ambiguous default tip, a bad joint).
+// not parse, whose links are not one tree from the root (a joint cycle, a link with two
+// parent joints), or with a '%' in an attribute value (urdfdom uses some values as a
+// printf format, so ftforce refuses them before urdfdom reads the file);
+// std::invalid_argument for a request the model cannot satisfy (unknown link, no path,
+// more than kMaxDof moving joints, an ambiguous default tip, a bad joint, a bad mass).
+// Control characters in names appear escaped in messages and warnings (a newline as
+// `\n`, other bytes below 0x20 and 0x7f as `\xNN`); the chain keeps the names as written.
 // urdfdom's console output (console_bridge) is captured, never printed: its errors become
 // the message, its warnings LoadReport::warnings ("urdfdom: ..."). The swap of
 // console_bridge's process-wide output handler is serialised by a lock, so loads may run
