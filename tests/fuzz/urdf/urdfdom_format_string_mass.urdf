@@ -1,0 +1,1 @@
+<robot name="r"><link name="base"/><link name="a"><inertial><mass value="%s%s%s%s%s%s%s%s%s%s%s%s%s%s%s%s"/></inertial></link><joint name="j" type="continuous"><parent link="base"/><child link="a"/></joint></robot>
