@@ -21,83 +21,18 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <memory>
-#include <new>
 #include <string>
 #include <vector>
 
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-// ---- counting allocation functions ----------------------------------------------------------
-namespace {
-std::atomic<std::uint64_t> g_heap_calls{0};
-inline void note_heap() noexcept { g_heap_calls.fetch_add(1, std::memory_order_relaxed); }
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n == 0 ? 1 : n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n == 0 ? 1 : n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define FTFORCE_BENCH_COUNTS_MALLOC 0
-#elif defined(__GLIBC__)
-#define FTFORCE_BENCH_COUNTS_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t) noexcept;
-void* __libc_calloc(std::size_t, std::size_t) noexcept;
-void* __libc_realloc(void*, std::size_t) noexcept;
-void* __libc_memalign(std::size_t, std::size_t) noexcept;
-void* malloc(std::size_t n) noexcept {
-  note_heap();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t k, std::size_t n) noexcept {
-  note_heap();
-  return __libc_calloc(k, n);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  note_heap();
-  return __libc_realloc(p, n);
-}
-void* memalign(std::size_t a, std::size_t n) noexcept {
-  note_heap();
-  return __libc_memalign(a, n);
-}
-void* aligned_alloc(std::size_t a, std::size_t n) noexcept {
-  note_heap();
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** out, std::size_t a, std::size_t n) noexcept {
-  note_heap();
-  void* p = __libc_memalign(a, n);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
-#else
-#define FTFORCE_BENCH_COUNTS_MALLOC 0
-#endif
+// This executable's counting allocation functions (ftforce::heap::calls).
+#define FTFORCE_DEFINE_COUNTING_HEAP
+#include "counting_heap.hpp"
 
 namespace {
 
@@ -124,7 +59,7 @@ void timed_loop(benchmark::State& st, const std::string& name, const bench::Case
   std::vector<std::uint32_t> ns(static_cast<std::size_t>(st.max_iterations));
   std::size_t i = 0;
   const std::size_t count = c.states.size();
-  const std::uint64_t heap_before = g_heap_calls.load(std::memory_order_relaxed);
+  const long heap_before = ftforce::heap::calls.load(std::memory_order_relaxed);
   for (auto _ : st) {
     const Cooperation& s = c.states[i % count];
     const Clock::time_point t0 = Clock::now();
@@ -132,7 +67,7 @@ void timed_loop(benchmark::State& st, const std::string& name, const bench::Case
     const Clock::time_point t1 = Clock::now();
     ns[i++] = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
   }
-  const std::uint64_t heap_calls = g_heap_calls.load(std::memory_order_relaxed) - heap_before;
+  const long heap_calls = ftforce::heap::calls.load(std::memory_order_relaxed) - heap_before;
   ns.resize(i);
   runs()[name].push_back(ns);
   std::sort(ns.begin(), ns.end());
@@ -201,7 +136,7 @@ void print_summary() {
                  percentile(samples, 0.5), percentile(samples, 0.99), percentile(samples, 0.999),
                  static_cast<double>(samples.back()), ratio.c_str());
   }
-  std::fprintf(stderr, "heap calls counted: %s\n", FTFORCE_BENCH_COUNTS_MALLOC ? "operator new and malloc" : "operator new only");
+  std::fprintf(stderr, "heap calls counted: %s\n", FTFORCE_COUNTS_MALLOC ? "operator new and malloc" : "operator new only");
 }
 
 // --profile=<case>/<ftforce|baseline>[,iterations]: run that loop a fixed number of
@@ -253,6 +188,7 @@ int profile(const std::string& spec) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ftforce::heap::counting = true;  // every heap call of the process, read around the timed loops
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("--profile=", 0) == 0) return profile(arg.substr(10));

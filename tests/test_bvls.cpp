@@ -30,8 +30,6 @@
 namespace bvls_test {
 std::atomic<long> g_eigen_malloc_violations{0};  // Eigen malloc-guard hits
 std::atomic<long> g_eigen_other_failures{0};     // other Eigen assertions (NDEBUG builds)
-std::atomic<bool> g_count_heap{false};           // count allocations while set
-std::atomic<long> g_heap_calls{0};
 
 // Behaves like Eigen's default assertion for everything but the malloc guard
 // (aborts unless NDEBUG; under NDEBUG it only counts), so that Eigen code
@@ -48,9 +46,6 @@ void eigen_assert_failed(const char* expr, const char* file, int line) noexcept 
 #endif
 }
 
-inline void note_heap() noexcept {
-  if (g_count_heap.load(std::memory_order_relaxed)) g_heap_calls.fetch_add(1, std::memory_order_relaxed);
-}
 }  // namespace bvls_test
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC  // may come from the build (FTFORCE_EIGEN_NO_MALLOC)
@@ -61,8 +56,6 @@ inline void note_heap() noexcept {
 #if defined(__GNUC__) && !defined(__clang__)
 // GCC 12 false positives inside Eigen 3.4's blocked Householder code.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-// The replacement allocation functions below pair operator new with free().
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
 
 #include "ftforce/bvls.hpp"
@@ -80,106 +73,10 @@ inline void note_heap() noexcept {
 #include <string>
 #include <vector>
 
-// ------------------------------------------------ counting heap overrides ----
-// Every global allocation function is replaced so that allocations made while
-// bvls_test::g_count_heap is set are counted.  malloc & co. are replaced too
-// (glibc only, not under AddressSanitizer, which owns malloc itself), because
-// Eigen allocates through std::malloc, not operator new.
-void* operator new(std::size_t n) {
-  bvls_test::note_heap();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  bvls_test::note_heap();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  bvls_test::note_heap();
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  bvls_test::note_heap();
-  return std::malloc(n == 0 ? 1 : n);
-}
-static void* aligned_new(std::size_t n, std::align_val_t al) noexcept {
-  bvls_test::note_heap();
-  void* p = nullptr;
-  const std::size_t a = std::max(static_cast<std::size_t>(al), sizeof(void*));
-  if (posix_memalign(&p, a, n == 0 ? 1 : n) != 0) return nullptr;
-  return p;
-}
-void* operator new(std::size_t n, std::align_val_t al) {
-  if (void* p = aligned_new(n, al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t al) {
-  if (void* p = aligned_new(n, al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t al, const std::nothrow_t&) noexcept { return aligned_new(n, al); }
-void* operator new[](std::size_t n, std::align_val_t al, const std::nothrow_t&) noexcept { return aligned_new(n, al); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || __has_feature(thread_sanitizer)
-#define BVLS_TEST_SANITIZER_OWNS_MALLOC 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define BVLS_TEST_SANITIZER_OWNS_MALLOC 1
-#endif
-
-#if defined(__GLIBC__) && !defined(BVLS_TEST_SANITIZER_OWNS_MALLOC)
-#define BVLS_TEST_COUNTS_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t) noexcept;
-void* __libc_calloc(std::size_t, std::size_t) noexcept;
-void* __libc_realloc(void*, std::size_t) noexcept;
-void* __libc_memalign(std::size_t, std::size_t) noexcept;
-void* malloc(std::size_t n) noexcept {
-  bvls_test::note_heap();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t k, std::size_t n) noexcept {
-  bvls_test::note_heap();
-  return __libc_calloc(k, n);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  bvls_test::note_heap();
-  return __libc_realloc(p, n);
-}
-void* memalign(std::size_t a, std::size_t n) noexcept {
-  bvls_test::note_heap();
-  return __libc_memalign(a, n);
-}
-void* aligned_alloc(std::size_t a, std::size_t n) noexcept {
-  bvls_test::note_heap();
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** out, std::size_t a, std::size_t n) noexcept {
-  bvls_test::note_heap();
-  void* p = __libc_memalign(a, n);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
-#else
-#define BVLS_TEST_COUNTS_MALLOC 0
-#endif
+// The counting allocation functions of the whole test executable (the allocation tests
+// here and in test_realtime.cpp read ftforce::heap::calls).
+#define FTFORCE_DEFINE_COUNTING_HEAP
+#include "counting_heap.hpp"
 
 namespace {
 
@@ -1054,21 +951,21 @@ TEST(BvlsRealTime, ZeroHeapAllocationsAcrossTenThousandSolves) {
   std::array<int, 4> counts{};
 
   // The counter must see ordinary allocations, or zero would prove nothing.
-  bvls_test::g_heap_calls = 0;
-  bvls_test::g_count_heap = true;
+  ftforce::heap::calls = 0;
+  ftforce::heap::counting = true;
   {
     int* volatile p = new int(7);
     delete p;
-#if BVLS_TEST_COUNTS_MALLOC
+#if FTFORCE_COUNTS_MALLOC
     void* volatile q = std::malloc(32);
     std::free(q);
 #endif
   }
-  bvls_test::g_count_heap = false;
-  ASSERT_GE(bvls_test::g_heap_calls.load(), BVLS_TEST_COUNTS_MALLOC ? 2 : 1);
+  ftforce::heap::counting = false;
+  ASSERT_GE(ftforce::heap::calls.load(), FTFORCE_COUNTS_MALLOC ? 2 : 1);
 
-  bvls_test::g_heap_calls = 0;
-  bvls_test::g_count_heap = true;
+  ftforce::heap::calls = 0;
+  ftforce::heap::counting = true;
   run_batch(b, 10000, *ws, *res, counts,
             [](const Problem& pb, const Vector& x0, const Bound* w, Workspace& s, Result& r, int cap) {
               return solve(pb, x0, w, s, r, cap);
@@ -1076,11 +973,11 @@ TEST(BvlsRealTime, ZeroHeapAllocationsAcrossTenThousandSolves) {
             [](const Problem& pb, const Bound* w, Workspace& s, Result& r, int cap) {
               return solve_box(pb, w, s, r, cap);
             });
-  bvls_test::g_count_heap = false;
-  EXPECT_EQ(bvls_test::g_heap_calls.load(), 0);
+  ftforce::heap::counting = false;
+  EXPECT_EQ(ftforce::heap::calls.load(), 0);
   std::printf("[bvls] 10000 solves without heap (malloc counted: %s): optimal %d, limit %d, invalid %d, "
               "infeasible %d\n",
-              BVLS_TEST_COUNTS_MALLOC ? "yes" : "no, operator new only", counts[0], counts[1], counts[2], counts[3]);
+              FTFORCE_COUNTS_MALLOC ? "yes" : "no, operator new only", counts[0], counts[1], counts[2], counts[3]);
   EXPECT_GT(counts[0], 3000);
   EXPECT_GT(counts[1], 0);
   EXPECT_GT(counts[2], 0);
@@ -1106,8 +1003,8 @@ TEST(BvlsRealTime, EigenRuntimeNoMallocGuard) {
   ASSERT_GE(bvls_test::g_eigen_malloc_violations.load(), 1);
 
   bvls_test::g_eigen_malloc_violations = 0;
-  bvls_test::g_heap_calls = 0;
-  bvls_test::g_count_heap = true;
+  ftforce::heap::calls = 0;
+  ftforce::heap::counting = true;
   Eigen::internal::set_is_malloc_allowed(false);
   run_batch(b, 3000, *ws, *res, counts,
             [](const Problem& pb, const Vector& x0, const Bound* w, Workspace& s, Result& r, int cap) {
@@ -1117,10 +1014,10 @@ TEST(BvlsRealTime, EigenRuntimeNoMallocGuard) {
               return detail::solve_box_impl<CheckedTag>(pb, w, s, r, cap);
             });
   Eigen::internal::set_is_malloc_allowed(true);
-  bvls_test::g_count_heap = false;
+  ftforce::heap::counting = false;
   EXPECT_EQ(bvls_test::g_eigen_malloc_violations.load(), 0);
   EXPECT_EQ(bvls_test::g_eigen_other_failures.load(), failures_before);
-  EXPECT_EQ(bvls_test::g_heap_calls.load(), 0);
+  EXPECT_EQ(ftforce::heap::calls.load(), 0);
   EXPECT_GT(counts[0], 900);
 }
 

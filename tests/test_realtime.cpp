@@ -7,14 +7,14 @@
 //     on random poses, random chains and poses approaching singularities;
 //  3. the benchmark's ftforce and baseline (bench/) agree on the benchmark inputs.
 //
-// Allocation counting: all tests link into one executable, and tests/test_bvls.cpp already
-// replaces the global allocation functions (operator new/new[]/delete in every form, and
-// glibc's malloc, calloc, realloc, memalign, aligned_alloc, posix_memalign through
-// __libc_malloc & co.) with wrappers that count while bvls_test::g_count_heap is set. A
-// second replacement here would not link, so this file uses those counters (as test_bvls.cpp
-// invites) and checks first that they see an ordinary allocation.
+// Allocation counting: all tests link into one executable, whose global allocation functions
+// (operator new/delete in every form, and glibc's malloc family) are replaced once, by
+// bench/counting_heap.hpp in tests/test_bvls.cpp, with wrappers that count while
+// ftforce::heap::counting is set. This file reads those counters, after checking that they
+// see an ordinary allocation.
 #include "baseline.hpp"
 #include "cases.hpp"
+#include "counting_heap.hpp"
 #include "support/cooperation.hpp"
 
 #include "ftforce/robots.hpp"
@@ -34,10 +34,6 @@
 #include <malloc.h>
 #endif
 
-namespace bvls_test {
-extern std::atomic<bool> g_count_heap;
-extern std::atomic<long> g_heap_calls;
-}  // namespace bvls_test
 
 namespace ftforce {
 namespace {
@@ -156,20 +152,20 @@ TEST(RealTime, NoHeapAllocationAcrossOneHundredThousandSolves) {
   for (SolveSetup& s : setups) s.solver->set_state(s.states[0]);
 
   // The counter must see ordinary allocations, or zero would prove nothing.
-  bvls_test::g_heap_calls = 0;
-  bvls_test::g_count_heap = true;
+  ftforce::heap::calls = 0;
+  ftforce::heap::counting = true;
   {
     int* volatile p = new int(7);
     delete p;
   }
-  bvls_test::g_count_heap = false;
-  ASSERT_GE(bvls_test::g_heap_calls.load(), 1);
+  ftforce::heap::counting = false;
+  ASSERT_GE(ftforce::heap::calls.load(), 1);
 
 #if defined(__GLIBC__)
   const struct mallinfo2 before = mallinfo2();
 #endif
-  bvls_test::g_heap_calls = 0;
-  bvls_test::g_count_heap = true;
+  ftforce::heap::calls = 0;
+  ftforce::heap::counting = true;
   long solves = 0;
   for (std::size_t i = 0; i < static_cast<std::size_t>(per_setup); ++i) {
     for (SolveSetup& s : setups) {
@@ -186,8 +182,8 @@ TEST(RealTime, NoHeapAllocationAcrossOneHundredThousandSolves) {
       ++solves;
     }
   }
-  bvls_test::g_count_heap = false;
-  const long heap_calls = bvls_test::g_heap_calls.load();
+  ftforce::heap::counting = false;
+  const long heap_calls = ftforce::heap::calls.load();
 #if defined(__GLIBC__)
   const struct mallinfo2 after = mallinfo2();
   // Second witness: the allocator's books did not move (in-use bytes, mmapped blocks).
