@@ -38,22 +38,14 @@
 #include <string>
 #include <vector>
 
+#define FTFORCE_FUZZ_TARGET "fuzz_scenario"  // the name invariant.hpp prints
+#include "invariant.hpp"
+
 namespace {
 
 constexpr std::size_t kMaxInput = 64 * 1024;
 constexpr const char* kBaseDir = "/nonexistent-ftforce-fuzz-dir";
 constexpr const char* kSource = "fuzz.yaml";
-
-[[noreturn]] void violated(const char* what, const std::string& detail = {}) {
-  std::fprintf(stderr, "fuzz_scenario: invariant: %s%s%s\n", what, detail.empty() ? "" : ": ", detail.c_str());
-  std::fflush(stderr);
-  __builtin_trap();
-}
-
-#define FUZZ_CHECK(cond, ...)                        \
-  do {                                               \
-    if (!(cond)) violated(#cond __VA_OPT__(, ) __VA_ARGS__);     \
-  } while (false)
 
 // True when the input names an absolute robot.urdf path (the parser would open it as is).
 // Mirrors Parser::parse_robot / urdf_robot: the (first) document -> key "robot" (a map) ->

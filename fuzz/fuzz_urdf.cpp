@@ -35,22 +35,14 @@
 #include <string>
 #include <vector>
 
+#define FTFORCE_FUZZ_TARGET "fuzz_urdf"  // the name invariant.hpp prints
+#include "invariant.hpp"
+
 namespace {
 
 constexpr std::size_t kMaxInput = 64 * 1024;
 constexpr const char* kSource = "fuzz.urdf";
 constexpr double kMaxMagnitude = 1e60;
-
-[[noreturn]] void violated(const char* what, const std::string& detail = {}) {
-  std::fprintf(stderr, "fuzz_urdf: invariant: %s%s%s\n", what, detail.empty() ? "" : ": ", detail.c_str());
-  std::fflush(stderr);
-  __builtin_trap();
-}
-
-#define FUZZ_CHECK(cond, ...)                    \
-  do {                                           \
-    if (!(cond)) violated(#cond __VA_OPT__(, ) __VA_ARGS__); \
-  } while (false)
 
 std::string number(double v) {
   std::ostringstream out;
