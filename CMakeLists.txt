@@ -17,7 +17,7 @@ option(FTFORCE_BUILD_TESTS "Build the test suite" ON)
 option(FTFORCE_BUILD_BENCH "Build the benchmarks (ftforce_bench)" ON)
 option(FTFORCE_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(FTFORCE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(FTFORCE_EIGEN_NO_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC so the solve path can assert it never allocates" OFF)
+option(FTFORCE_EIGEN_NO_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC so the solve path asserts it never allocates (needs assertions: no NDEBUG)" OFF)
 
 include(GNUInstallDirs)
 
