@@ -252,15 +252,21 @@ Transform tx(double a) { return Transform(Eigen::Translation3d(a, 0, 0)); }
 
 double max_abs_diff(const Transform& x, const Transform& y) { return (x.matrix() - y.matrix()).cwiseAbs().maxCoeff(); }
 
+// One DH row with every field random and nonzero in general (type set by the caller).
+DhRow random_row(ftforce::test::Rng& rng) {
+  DhRow row;
+  row.a = ftforce::test::detail::uniform(rng, -1, 1);
+  row.alpha = ftforce::test::detail::uniform(rng, -kPi, kPi);
+  row.d = ftforce::test::detail::uniform(rng, -1, 1);
+  row.theta = ftforce::test::detail::uniform(rng, -kPi, kPi);
+  row.offset = ftforce::test::detail::uniform(rng, -1, 1);
+  return row;
+}
+
 TEST(DhConventions, OneJointStandardIsRzTzTxRx) {
   auto rng = ftforce::test::make_rng("DhConventions.OneJointStandard");
   for (int c = 0; c < 200; ++c) {
-    DhRow row;
-    row.a = ftforce::test::detail::uniform(rng, -1, 1);
-    row.alpha = ftforce::test::detail::uniform(rng, -kPi, kPi);
-    row.d = ftforce::test::detail::uniform(rng, -1, 1);
-    row.theta = ftforce::test::detail::uniform(rng, -kPi, kPi);
-    row.offset = ftforce::test::detail::uniform(rng, -1, 1);
+    DhRow row = random_row(rng);
     const double q = ftforce::test::detail::uniform(rng, -kPi, kPi);
     Eigen::VectorXd qv(1);
     qv << q;
@@ -278,12 +284,7 @@ TEST(DhConventions, OneJointStandardIsRzTzTxRx) {
 TEST(DhConventions, OneJointModifiedIsRxTxRzTz) {
   auto rng = ftforce::test::make_rng("DhConventions.OneJointModified");
   for (int c = 0; c < 200; ++c) {
-    DhRow row;
-    row.a = ftforce::test::detail::uniform(rng, -1, 1);
-    row.alpha = ftforce::test::detail::uniform(rng, -kPi, kPi);
-    row.d = ftforce::test::detail::uniform(rng, -1, 1);
-    row.theta = ftforce::test::detail::uniform(rng, -kPi, kPi);
-    row.offset = ftforce::test::detail::uniform(rng, -1, 1);
+    DhRow row = random_row(rng);
     const double q = ftforce::test::detail::uniform(rng, -kPi, kPi);
     Eigen::VectorXd qv(1);
     qv << q;

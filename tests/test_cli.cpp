@@ -30,21 +30,11 @@ using ftforce::test::read_file;
 using ftforce::test::run_cli;
 using ftforce::test::scratch_dir;
 
-std::string describe(const std::vector<std::string>& args, const CliRun& run) {
-  std::string text = "ftforce";
-  for (const std::string& a : args) text += " '" + a + "'";
-  return text + "\nstatus " + std::to_string(run.status) + "\nstdout: " + run.out + "\nstderr: " + run.err;
-}
+using ftforce::test::describe;
 
 // Exit 2, one line on stderr that starts "ftforce: error:" and contains `fragment`, empty stdout.
 void expect_usage_error(const std::vector<std::string>& args, const std::string& fragment) {
-  const CliRun run = run_cli(args);
-  EXPECT_EQ(run.status, 2) << describe(args, run);
-  EXPECT_TRUE(run.out.empty()) << describe(args, run);
-  EXPECT_EQ(count_lines(run.err), 1) << describe(args, run);
-  EXPECT_EQ(run.err.rfind("ftforce: error: ", 0), 0u) << describe(args, run);
-  EXPECT_NE(run.err.find(fragment), std::string::npos) << "stderr does not name '" << fragment << "'\n"
-                                                       << describe(args, run);
+  ftforce::test::expect_cli_error(args, {fragment});
 }
 
 json parse_json(const CliRun& run) {

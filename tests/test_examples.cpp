@@ -60,7 +60,7 @@ const std::string kUr5eUrdf = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf/ur
 // ---- running the CLI -------------------------------------------------------------------------
 
 using ftforce::test::CliRun;
-using ftforce::test::count_lines;
+using ftforce::test::expect_cli_error;
 using ftforce::test::run_cli;
 using ftforce::test::scratch_dir;
 using ftforce::test::read_file;
@@ -86,21 +86,6 @@ std::string replace_once(const std::string& text, const std::string& from, const
     return text;
   }
   return text.substr(0, at) + to + text.substr(at + from.size());
-}
-
-// Exit 2, nothing on stdout, one line on stderr starting "ftforce: error: " that contains
-// every fragment.
-void expect_cli_error(const std::vector<std::string>& args, const std::vector<std::string>& fragments) {
-  const CliRun run = run_cli(args);
-  std::string call = "ftforce";
-  for (const std::string& a : args) call += " " + a;
-  EXPECT_EQ(run.status, 2) << call << "\n" << run.err;
-  EXPECT_EQ(run.out, "") << call;
-  EXPECT_EQ(count_lines(run.err), 1) << call << "\n" << run.err;
-  EXPECT_EQ(run.err.rfind("ftforce: error: ", 0), 0u) << call << "\n" << run.err;
-  for (const std::string& f : fragments) {
-    EXPECT_NE(run.err.find(f), std::string::npos) << call << ": stderr does not say '" << f << "'\n" << run.err;
-  }
 }
 
 // ---- the independent model: KDL chains from the published DH tables -----------------------

@@ -35,7 +35,6 @@ const std::string kExamples = kSource + "/examples/scenarios";
 // ---- helpers -----------------------------------------------------------------------------------
 
 using test::CliRun;
-using test::count_lines;
 
 // A fresh folder for one test's files.
 fs::path scenario_scratch(const std::string& name) { return test::scratch_dir("test_scenario_" + name); }
@@ -520,11 +519,7 @@ TEST(ScenarioCli, BadScenarioExitsTwoWithOneLineAndNoOutput) {
   for (const bool to_file : {false, true}) {
     std::vector<std::string> args = {"solve", scenario.string(), "--format", "json"};
     if (to_file) args.insert(args.end(), {"--output", out.string()});
-    const CliRun run = test::run_cli(args);
-    EXPECT_EQ(run.status, 2);
-    EXPECT_EQ(run.out, "");
-    EXPECT_EQ(count_lines(run.err), 1) << run.err;
-    EXPECT_NE(run.err.find(scenario.string() + ":12: human.limt: unknown key"), std::string::npos) << run.err;
+    test::expect_cli_error(args, {scenario.string() + ":12: human.limt: unknown key"});
     EXPECT_FALSE(fs::exists(out));
   }
   // Nothing else (no temporary file) is left in the folder either.
@@ -537,30 +532,18 @@ TEST(ScenarioCli, InfeasibleBeforeFaultExitsTwoNamingTheComponent) {
   const fs::path scenario = dir / "infeasible.yaml";
   std::ofstream(scenario) << edit("  force: [5, 10, 5]", "  force: [5, 25, 5]");
   const fs::path out = dir / "result.csv";
-  const CliRun run = test::run_cli({"solve", scenario.string(), "--format", "csv", "--output", out.string()});
-  EXPECT_EQ(run.status, 2);
-  EXPECT_EQ(run.out, "");
-  EXPECT_EQ(count_lines(run.err), 1) << run.err;
-  EXPECT_NE(run.err.find("infeasible_before_fault: the pre-fault human force fy = 25 N is outside its limit [-20, 20]"),
-            std::string::npos)
-      << run.err;
+  test::expect_cli_error({"solve", scenario.string(), "--format", "csv", "--output", out.string()},
+                         {"infeasible_before_fault: the pre-fault human force fy = 25 N is outside its limit [-20, 20]"});
   EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }
 
 TEST(ScenarioCli, MissingScenarioFileExitsTwo) {
-  const CliRun run = test::run_cli({"solve", "/nonexistent/scenario.yaml"});
-  EXPECT_EQ(run.status, 2);
-  EXPECT_EQ(run.out, "");
-  EXPECT_EQ(count_lines(run.err), 1) << run.err;
-  EXPECT_NE(run.err.find("/nonexistent/scenario.yaml: cannot read the scenario"), std::string::npos) << run.err;
+  test::expect_cli_error({"solve", "/nonexistent/scenario.yaml"}, {"/nonexistent/scenario.yaml: cannot read the scenario"});
 }
 
 TEST(ScenarioCli, UnknownFormatExitsTwo) {
-  const CliRun run = test::run_cli({"solve", kExamples + "/paper_case1.yaml", "--format", "xml"});
-  EXPECT_EQ(run.status, 2);
-  EXPECT_EQ(run.out, "");
-  EXPECT_EQ(count_lines(run.err), 1) << run.err;
+  test::expect_cli_error({"solve", kExamples + "/paper_case1.yaml", "--format", "xml"}, {});
 }
 
 // ---- the solver's negative statuses, explained -------------------------------------------------

@@ -1,7 +1,9 @@
 // tests/support/cli.hpp — runs the `ftforce` executable (FTFORCE_CLI) as a child process, as
 // a user's shell would but without one, for the tests of the command line, the scenario files
-// and the examples. Touches only fresh folders under the system's temporary directory.
+// and the examples, and checks its error contract. Touches only fresh folders under the system's temporary directory.
 #pragma once
+
+#include <gtest/gtest.h>
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -71,6 +73,27 @@ inline int count_lines(const std::string& text) {
   int lines = 0;
   for (const char c : text) lines += c == '\n' ? 1 : 0;
   return lines + (!text.empty() && text.back() != '\n' ? 1 : 0);
+}
+
+/// The call and everything it printed, for failure messages.
+inline std::string describe(const std::vector<std::string>& args, const CliRun& run) {
+  std::string text = "ftforce";
+  for (const std::string& a : args) text += " '" + a + "'";
+  return text + "\nstatus " + std::to_string(run.status) + "\nstdout: " + run.out + "\nstderr: " + run.err;
+}
+
+/// The CLI's error contract: exit 2, nothing on stdout, one line on stderr that starts
+/// "ftforce: error: " and contains every fragment.
+inline void expect_cli_error(const std::vector<std::string>& args, const std::vector<std::string>& fragments) {
+  const CliRun run = run_cli(args);
+  EXPECT_EQ(run.status, 2) << describe(args, run);
+  EXPECT_TRUE(run.out.empty()) << describe(args, run);
+  EXPECT_EQ(count_lines(run.err), 1) << describe(args, run);
+  EXPECT_EQ(run.err.rfind("ftforce: error: ", 0), 0u) << describe(args, run);
+  for (const std::string& fragment : fragments) {
+    EXPECT_NE(run.err.find(fragment), std::string::npos) << "stderr does not name '" << fragment << "'\n"
+                                                         << describe(args, run);
+  }
 }
 
 }  // namespace ftforce::test
