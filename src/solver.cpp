@@ -898,7 +898,7 @@ void Solver::finish(Result& out) noexcept {
     out.status = out.final_jump_norm <= options_.jump_tolerance * scale ? Status::Ok : Status::Degraded;
   }
   // set_state keeps every input norm finite; an answer that still overflows is no answer.
-  if (!std::isfinite(scale) || !finite_norm(out.final_jump) || !finite_norm(out.torque) ||
+  if (!std::isfinite(scale) || !std::isfinite(out.final_jump_norm) || !finite_norm(out.torque) ||
       !finite_norm(out.human_force)) {
     out.status = Status::InvalidInput;
   }
