@@ -55,12 +55,13 @@ add_library(ftforce
   src/solver.cpp
   src/paper.cpp
   src/urdf.cpp
+  src/bundled.cpp
   src/scenario.cpp
   src/report.cpp
 )
 add_library(ftforce::ftforce ALIAS ftforce)
 target_link_libraries(ftforce PRIVATE urdfdom::urdfdom_model)
-target_link_libraries(ftforce PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(ftforce PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_include_directories(ftforce PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -83,6 +84,13 @@ add_executable(ftforce_cli
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(ftforce_cli PRIVATE ${FTFORCE_WARNINGS})
+
+# --- the bundled robot files (robots/, bundled.hpp) ------------------------------------------
+# The build folder mirrors the install layout: build/share/ftforce/robots is a link to the
+# source tree's robots/, so binaries of the build find the files as installed ones find theirs.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/share/ftforce)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/robots ${CMAKE_CURRENT_BINARY_DIR}/share/ftforce/robots SYMBOLIC)
+install(DIRECTORY robots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ftforce/robots)
 
 # --- install and package config (find_package(ftforce)) ------------------------------------
 include(CMakePackageConfigHelpers)

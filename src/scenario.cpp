@@ -441,18 +441,20 @@ Chain Parser::builtin_robot(const Item& item) {
 Chain Parser::urdf_robot(const Item& item) {
   check_keys(item, {"urdf", "base", "tip"});
   const Item path_item = *find(item, "urdf");
-  const std::string path = text(path_item, "the path of a URDF file");
+  const std::string path = text(path_item, "a URDF file: a path or a bundled file name");
   urdf::Options options;
   if (std::optional<Item> base = find(item, "base")) options.base_link = text(*base, "a link name");
   if (std::optional<Item> tip = find(item, "tip")) options.tip_link = text(*tip, "a link name");
-  std::filesystem::path file(path);
-  if (file.is_relative() && !base_dir_.empty()) file = std::filesystem::path(base_dir_) / file;
   try {
-    urdf::LoadReport report = urdf::load_file(file.string(), options);
+    // A path first (relative to the scenario's folder), then a bundled file name, whose
+    // entry brings the arm's base and tip where the file gives none.
+    bundled::LocatedUrdf located;
+    urdf::LoadReport report = urdf::load_named(path, options, base_dir_, &located);
     robot_.kind = RobotSource::Kind::Urdf;
     robot_.name = report.chain.name();
     robot_.urdf_path = path;
-    robot_.urdf_file = file.string();
+    robot_.urdf_file = located.path;
+    robot_.urdf_bundled = located.in_bundled_folder;
     robot_.base_link = report.base_link;
     robot_.tip_link = report.tip_link;
     for (const std::string& warning : report.warnings) warnings_.push_back("robot.urdf: " + warning);

@@ -704,4 +704,16 @@ LoadReport load_file(const std::string& path, const Options& options) {
   return load_string(text.str(), options, path);
 }
 
+LoadReport load_named(const std::string& name, const Options& options, const std::string& base_dir,
+                      bundled::LocatedUrdf* located) {
+  const bundled::LocatedUrdf found = bundled::locate_urdf(name, base_dir);
+  Options chosen = options;
+  if (found.entry != nullptr) {
+    if (chosen.base_link.empty()) chosen.base_link = found.entry->base_link;
+    if (chosen.tip_link.empty()) chosen.tip_link = found.entry->tip_link;
+  }
+  if (located != nullptr) *located = found;
+  return load_file(found.path, chosen);
+}
+
 }  // namespace ftforce::urdf

@@ -4,9 +4,6 @@ find_package(GTest REQUIRED)
 find_package(orocos_kdl REQUIRED)
 include(GoogleTest)
 
-# Where the published robot files live (shared/ beside the project root).
-get_filename_component(FTFORCE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
-
 file(GLOB FTFORCE_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_*.cpp)
 # The benchmark's baseline and inputs (bench/) are checked against ftforce by test_realtime.cpp.
@@ -15,7 +12,6 @@ target_include_directories(ftforce_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${P
 target_link_libraries(ftforce_tests PRIVATE ftforce ${orocos_kdl_LIBRARIES} GTest::gtest GTest::gtest_main)
 target_compile_options(ftforce_tests PRIVATE ${FTFORCE_WARNINGS})
 target_compile_definitions(ftforce_tests PRIVATE
-  FTFORCE_SHARED_DIR="${FTFORCE_SHARED_DIR}"
   FTFORCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FTFORCE_CLI="$<TARGET_FILE:ftforce_cli>")
 add_dependencies(ftforce_tests ftforce_cli)

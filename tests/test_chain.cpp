@@ -425,7 +425,7 @@ TEST(BuiltInRobots, Ur5eInertialsMatchDhMd) {
 // DH.md section 3: the Panda inertials are erd_panda.urdf's, whose panda_link{i} frames are
 // the MDH frames i. Read them from the URDF text itself (inertial origin, mass, inertia).
 TEST(BuiltInRobots, PandaInertialsMatchErdPandaUrdf) {
-  const std::string path = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf/erd_panda.urdf";
+  const std::string path = std::string(FTFORCE_SOURCE_DIR) + "/robots/erd_panda.urdf";
   std::ifstream file(path);
   ASSERT_TRUE(file) << path;
   const std::string urdf((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());

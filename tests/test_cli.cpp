@@ -191,7 +191,8 @@ TEST(Cli, RobotsListsEveryBuiltInRobot) {
 
   const CliRun table = run_cli({"robots"});
   ASSERT_EQ(table.status, 0) << table.err;
-  EXPECT_EQ(count_lines(table.out), 6) << table.out;  // header + 5 robots
+  // header + 5 robots, then a blank line and the bundled URDF files (test_bundled.cpp)
+  EXPECT_EQ(count_lines(table.out.substr(0, table.out.find("\n\n") + 1)), 6) << table.out;
   for (const std::string& name : ftforce::robots::names()) EXPECT_NE(table.out.find(name), std::string::npos);
 }
 
@@ -298,7 +299,7 @@ TEST(CliErrors, UnknownSubcommandOrOption) {
 // --urdf in place of --robot: the UR5e file from its `base` link to `tool0` is the built-in
 // ur5e (kinematics to 1e-8: the file's angles have ten digits).
 TEST(Cli, KinematicsFromUrdfEqualsTheBuiltInRobot) {
-  const std::string file = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf/ur-noetic_ur5e.urdf";
+  const std::string file = std::string(FTFORCE_SOURCE_DIR) + "/robots/ur-noetic_ur5e.urdf";
   const std::vector<std::string> q = {"--q", "0.3,-1.2,1.5,-0.4,1.1,0.2", "--format", "json", "--frame", "base"};
   std::vector<std::string> from_urdf = {"kinematics", "--urdf", file, "--base", "base", "--tip", "tool0"};
   std::vector<std::string> built_in = {"kinematics", "--robot", "ur5e"};
@@ -318,7 +319,7 @@ TEST(Cli, KinematicsFromUrdfEqualsTheBuiltInRobot) {
 }
 
 TEST(CliErrors, UrdfOptionsAreCheckedLikeEveryOther) {
-  const std::string file = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf/ur-noetic_ur5e.urdf";
+  const std::string file = std::string(FTFORCE_SOURCE_DIR) + "/robots/ur-noetic_ur5e.urdf";
   expect_usage_error({"kinematics", "--urdf", "/nonexistent/arm.urdf", "--q", "0,0,0,0,0,0"}, "/nonexistent/arm.urdf");
   expect_usage_error({"kinematics", "--urdf", file, "--tip", "no_such_link", "--q", "0,0,0,0,0,0"}, "no_such_link");
   expect_usage_error({"kinematics", "--urdf", file, "--robot", "ur5e", "--q", "0,0,0,0,0,0"}, "--robot");

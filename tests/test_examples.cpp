@@ -4,7 +4,7 @@
 //   * the Jacobian from Orocos KDL, built from the published DH tables (typed in below, as in
 //     test_kdl.cpp), the gravity torque from KDL::ChainDynParam with the model's link masses;
 //   * P = pinv(J_task^T), Pk, dF0 and the paper's two strategies written from the equations
-//     (Eqs. 33-42 with the corrections of ../shared/paper/NOTES.md), on dynamic Eigen
+//     (Eqs. 33-42 with the corrections listed in docs/paper-reproduction.md), on dynamic Eigen
 //     matrices with Eigen::JacobiSVD;
 //   * the optimal strategy certified by the KKT conditions of min ||Pk U + dh + dF0||^2 under
 //     the box bounds (zero gradient on free variables, the right sign at a bound), and by the
@@ -55,7 +55,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const std::string kExamples = std::string(FTFORCE_SOURCE_DIR) + "/examples/scenarios";
-const std::string kUr5eUrdf = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf/ur-noetic_ur5e.urdf";
+const std::string kUr5eUrdf = std::string(FTFORCE_SOURCE_DIR) + "/robots/ur-noetic_ur5e.urdf";
 
 // ---- running the CLI -------------------------------------------------------------------------
 
@@ -90,7 +90,7 @@ std::string replace_once(const std::string& text, const std::string& from, const
 
 // ---- the independent model: KDL chains from the published DH tables -----------------------
 
-// (a, alpha, d) per row, as ../shared/robots/DH.md lists them; all joints revolute, no offsets.
+// (a, alpha, d) per row, as docs/robots.md lists them; all joints revolute, no offsets.
 struct DhTable {
   bool modified = false;
   std::vector<std::array<double, 3>> rows;
@@ -572,9 +572,8 @@ TEST(Examples, EveryExampleScenarioHasAHeaderAndRuns) {
 }
 
 TEST(Examples, Ur5eUrdfPushMatchesTheIndependentComputation) {
-  // The relative URDF path of the example resolves to the shared robot file.
-  EXPECT_EQ(fs::canonical(fs::path(kExamples) / "../../../shared/robots/urdf/ur-noetic_ur5e.urdf"),
-            fs::canonical(kUr5eUrdf));
+  // The example names the bundled file; the build's bundled folder is the source tree's robots/.
+  EXPECT_NE(read_file(kExamples + "/ur5e_urdf_push.yaml").find("robot: {urdf: ur-noetic_ur5e.urdf,"), std::string::npos);
   const Example e = ur5e_push();
   // The URDF agrees with the DH table to about 1e-9 m, so the reference (from the DH table)
   // is met to 1e-7 here; the comparison with the built-in ur5e below is to 1e-8.
@@ -599,7 +598,7 @@ TEST(Examples, Ur5eUrdfPushMatchesTheIndependentComputation) {
 // differ; with `gravity: false` on both, the optimal's jump and human share agree too.
 TEST(Examples, Ur5eUrdfPushIsTheBuiltInUr5eChain) {
   const std::string text = read_file(kExamples + "/ur5e_urdf_push.yaml");
-  const std::string robot_line = "robot: {urdf: ../../../shared/robots/urdf/ur-noetic_ur5e.urdf, base: base, tip: tool0}";
+  const std::string robot_line = "robot: {urdf: ur-noetic_ur5e.urdf, base: base, tip: tool0}";
   const fs::path dir = scratch_dir("urdf_vs_builtin");
   const fs::path builtin = dir / "builtin.yaml", urdf_nograv = dir / "urdf_nograv.yaml", builtin_nograv = dir / "builtin_nograv.yaml";
   std::ofstream(builtin) << replace_once(text, robot_line, "robot: ur5e");
@@ -813,7 +812,7 @@ struct UrdfCase {
 UrdfCase urdf_scenario(const fs::path& dir, const std::string& robot_line) {
   const std::string text = replace_once(
       read_file(kExamples + "/ur5e_urdf_push.yaml"),
-      "robot: {urdf: ../../../shared/robots/urdf/ur-noetic_ur5e.urdf, base: base, tip: tool0}", robot_line);
+      "robot: {urdf: ur-noetic_ur5e.urdf, base: base, tip: tool0}", robot_line);
   const fs::path path = dir / "case.yaml";
   std::ofstream(path) << text;
   return {path, path.string() + ":" + std::to_string(line_of(text, "robot:")) + ": "};
@@ -839,7 +838,8 @@ TEST(ExamplesBadInput, UrdfPathThatDoesNotExist) {
   // Relative to the scenario's folder, as every URDF path in a scenario.
   const UrdfCase c = urdf_scenario(dir, "robot: {urdf: robots/nope.urdf, base: base, tip: tool0}");
   expect_cli_error({"solve", c.path.string()},
-                   {c.prefix + "robot.urdf: " + (dir / "robots/nope.urdf").string() + ": no such file"});
+                   {c.prefix + "robot.urdf: URDF 'robots/nope.urdf' not found: looked at '" +
+                    (dir / "robots/nope.urdf").string() + "'"});
   fs::remove_all(dir);
 }
 

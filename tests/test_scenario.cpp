@@ -654,7 +654,7 @@ TEST(ScenarioParse, InlineModifiedDhArm) {
 }
 
 TEST(ScenarioParse, UrdfRobotRelativeToTheScenario) {
-  const std::string dir = std::string(FTFORCE_SHARED_DIR) + "/robots/urdf";
+  const std::string dir = std::string(FTFORCE_SOURCE_DIR) + "/robots";
   const Scenario s = load_scenario_string(
       "robot: {urdf: drake_panda_arm.urdf}\nangle_unit: rad\nq: [0, 0.3, 0, -1.5, 0, 1.8, 0.7]\n"
       "task: {frame: tool, components: [fx, fy, fz], joints: [panda_joint2, panda_joint4, 6]}\n"
@@ -662,6 +662,7 @@ TEST(ScenarioParse, UrdfRobotRelativeToTheScenario) {
       "urdf_case.yaml", dir);
   EXPECT_EQ(s.robot.kind, RobotSource::Kind::Urdf);
   EXPECT_EQ(s.robot.urdf_path, "drake_panda_arm.urdf");
+  EXPECT_FALSE(s.robot.urdf_bundled);  // found as a path relative to the scenario, not by name
   EXPECT_EQ(s.chain.dof(), 7);
   EXPECT_EQ(s.task.joints, (std::vector<int>{1, 3, 5}));
   EXPECT_EQ(s.faults, std::vector<FaultSet>{FaultSet{3}});

@@ -30,10 +30,11 @@ namespace fu = ftforce::urdf;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string shared_urdf(const std::string& file) { return std::string(FTFORCE_SHARED_DIR) + "/robots/urdf/" + file; }
+// The published files bundled in the source tree's robots/ (robots/README.md).
+std::string bundled_urdf(const std::string& file) { return std::string(FTFORCE_SOURCE_DIR) + "/robots/" + file; }
 
 fu::LoadReport load(const std::string& file, const std::string& base = {}, const std::string& tip = {}) {
-  return fu::load_file(shared_urdf(file), fu::Options{base, tip});
+  return fu::load_file(bundled_urdf(file), fu::Options{base, tip});
 }
 
 // A random q inside `limits`' joint limits (finite ones; +-pi where a limit is infinite).
@@ -80,7 +81,7 @@ void expect_same_kinematics(const Chain& a, const Chain& b, const Chain& limits,
 using RawModel = ::urdf::ModelInterfaceSharedPtr;
 
 RawModel raw_file(const std::string& file) {
-  RawModel model = ::urdf::parseURDFFile(shared_urdf(file));
+  RawModel model = ::urdf::parseURDFFile(bundled_urdf(file));
   if (!model) throw std::runtime_error("urdfdom cannot parse " + file);
   return model;
 }
@@ -255,7 +256,7 @@ TEST(UrdfPanda, ErdMatchesBuiltinKinematics) {
     for (std::size_t i = 0; i < 7; ++i) worst = std::max(worst, (a.link[i].matrix() - b.link[i].matrix()).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 1e-9);
-  EXPECT_EQ(report.chain.description(), "URDF " + shared_urdf("erd_panda.urdf") + ": panda_link0 -> panda_link8");
+  EXPECT_EQ(report.chain.description(), "URDF " + bundled_urdf("erd_panda.urdf") + ": panda_link0 -> panda_link8");
 }
 
 TEST(UrdfPanda, ErdLimitsMatchBuiltin) {
@@ -323,7 +324,7 @@ TEST(UrdfPanda, ErdGravityIsThePotentialGradient) {
 
 TEST(UrdfPanda, ErdDefaultTipListsTheCandidates) {
   const std::string message =
-      message_of<std::invalid_argument>([] { (void)fu::load_file(shared_urdf("erd_panda.urdf")); });
+      message_of<std::invalid_argument>([] { (void)fu::load_file(bundled_urdf("erd_panda.urdf")); });
   EXPECT_CONTAINS(message, "erd_panda.urdf");
   EXPECT_CONTAINS(message, "ambiguous");
   EXPECT_CONTAINS(message, "panda_leftfinger");
@@ -552,7 +553,7 @@ TEST(UrdfInertials, OneMissingLinkMeansNone) {
 // ---- errors --------------------------------------------------------------------------------------
 
 TEST(UrdfErrors, MissingFile) {
-  const std::string path = shared_urdf("no_such_robot.urdf");
+  const std::string path = bundled_urdf("no_such_robot.urdf");
   const std::string message = message_of<std::runtime_error>([&] { (void)fu::load_file(path); });
   EXPECT_CONTAINS(message, path);
   EXPECT_CONTAINS(message, "no such file");

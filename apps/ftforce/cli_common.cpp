@@ -42,7 +42,7 @@ void add_robot_options(CLI::App& sub, RobotSource& source) {
   std::string names;
   for (const std::string& name : robots::names()) names += (names.empty() ? "" : ", ") + name;
   CLI::Option* robot = sub.add_option("--robot", source.robot, "Built-in robot: " + names)->type_name("NAME");
-  CLI::Option* urdf = sub.add_option("--urdf", source.urdf, "URDF file, in place of --robot")->type_name("PATH");
+  CLI::Option* urdf = sub.add_option("--urdf", source.urdf, "URDF file: a path, or the name of a bundled file (ftforce robots), in place of --robot")->type_name("PATH");
   CLI::Option* base = sub.add_option("--base", source.base_link, "URDF base link (default: the root)")->type_name("LINK");
   CLI::Option* tip = sub.add_option("--tip", source.tip_link, "URDF tip link (default: the end of the only chain)")->type_name("LINK");
   robot->excludes(urdf);
@@ -52,8 +52,10 @@ void add_robot_options(CLI::App& sub, RobotSource& source) {
 
 Chain resolve_robot(const RobotSource& source) {
   if (!source.urdf.empty()) {
-    // The loader's message names the file and the problem; warnings go to stderr.
-    urdf::LoadReport loaded = urdf::load_file(source.urdf, {source.base_link, source.tip_link});
+    // A path (relative to the working folder), else a bundled file name, whose entry
+    // brings the arm's base and tip where the options give none. The loader's message
+    // names the file and the problem; warnings go to stderr.
+    urdf::LoadReport loaded = urdf::load_named(source.urdf, {source.base_link, source.tip_link});
     for (const std::string& warning : loaded.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     return std::move(loaded.chain);
   }

@@ -1,7 +1,10 @@
-// apps/ftforce/cmd_robots.cpp — `ftforce robots [--format table|json]`: the built-in models.
+// apps/ftforce/cmd_robots.cpp — `ftforce robots [--format table|json]`: the built-in models,
+// then the bundled URDF files (bundled.hpp) with the arm each holds, loaded to count its joints.
 #include "cli_common.hpp"
 
+#include "ftforce/bundled.hpp"
 #include "ftforce/robots.hpp"
+#include "ftforce/urdf.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -43,6 +46,29 @@ std::string convention_of(const Chain& chain) {
   return "none";
 }
 
+// A bundled file as listed: its entry, the folder it was found in, and its joint count
+// (0 with `problem` set when it is missing or does not load).
+struct BundledListing {
+  const bundled::UrdfFile* entry;
+  int dof = 0;
+  std::string problem;
+};
+
+std::vector<BundledListing> list_bundled(const std::string& dir) {
+  std::vector<BundledListing> listing;
+  for (const bundled::UrdfFile& entry : bundled::urdf_files()) {
+    BundledListing row{&entry, 0, {}};
+    try {
+      if (dir.empty()) throw std::runtime_error("no bundled robot folder found");
+      row.dof = urdf::load_file(dir + "/" + entry.file, {entry.base_link, entry.tip_link}).chain.dof();
+    } catch (const std::exception& e) {
+      row.problem = e.what();
+    }
+    listing.push_back(std::move(row));
+  }
+  return listing;
+}
+
 std::string render_json() {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const std::string& name : robots::names()) {
@@ -54,9 +80,22 @@ std::string render_json() {
                     {"has_torque_limits", chain.has_torque_limits()},
                     {"description", chain.description()}});
   }
+  const std::string dir = bundled::robots_dir();
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (const BundledListing& row : list_bundled(dir)) {
+    nlohmann::ordered_json item = {{"file", row.entry->file},
+                                   {"robot", row.entry->robot},
+                                   {"dof", row.dof},
+                                   {"base", row.entry->base_link},
+                                   {"tip", row.entry->tip_link}};
+    if (!row.problem.empty()) item["problem"] = row.problem;
+    files.push_back(item);
+  }
   nlohmann::ordered_json out;
   out["robots"] = list;
-  return out.dump(2) + "\n";
+  out["urdf_folder"] = dir.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(dir);
+  out["urdf_files"] = files;
+  return out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string render_table() {
@@ -70,6 +109,18 @@ std::string render_table() {
         << convention_of(chain) << std::setw(11) << (chain.has_inertials() ? "yes" : "no") << std::setw(15)
         << (chain.has_torque_limits() ? "yes" : "no") << chain.description() << "\n";
   }
+  const std::string dir = bundled::robots_dir();
+  out << "\nbundled URDF files (--urdf FILE, or robot: {urdf: FILE} in a scenario), in "
+      << (dir.empty() ? "no folder: none found (set FTFORCE_ROBOTS_DIR)" : dir) << "\n";
+  out << std::left << std::setw(38) << "file" << std::setw(5) << "dof" << std::setw(34) << "base -> tip"
+      << "robot\n";
+  for (const BundledListing& row : list_bundled(dir)) {
+    out << std::left << std::setw(38) << row.entry->file << std::setw(5)
+        << (row.problem.empty() ? std::to_string(row.dof) : "-") << std::setw(34)
+        << (row.entry->base_link + " -> " + row.entry->tip_link) << row.entry->robot;
+    if (!row.problem.empty()) out << " (cannot be loaded: " << one_line(row.problem) << ")";
+    out << "\n";
+  }
   return out.str();
 }
 
@@ -77,7 +128,7 @@ std::string render_table() {
 
 void register_robots(CLI::App& app, CommandRunner& run) {
   auto options = std::make_shared<RobotsOptions>();
-  CLI::App* sub = app.add_subcommand("robots", "List the built-in robot models");
+  CLI::App* sub = app.add_subcommand("robots", "List the built-in robot models and the bundled URDF files");
   add_format_option(*sub, options->format);
   add_output_option(*sub, options->output);
   run.add(sub, [options] {

@@ -1,6 +1,7 @@
 // ftforce/ftforce.hpp — everything a user of the library needs, in one include.
 #pragma once
 
+#include "ftforce/bundled.hpp"
 #include "ftforce/chain.hpp"
 #include "ftforce/fault.hpp"
 #include "ftforce/kinematics.hpp"

@@ -54,11 +54,13 @@ struct RobotSource {
   Kind kind = Kind::BuiltIn;
   /// Name for output: the built-in name, the inline table's `name`, or the URDF robot name.
   std::string name;
-  /// (Urdf) the path as written, and as opened (relative paths resolved against the
-  /// scenario file's directory).
+  /// (Urdf) the path as written, and as opened: a path (relative ones resolved against the
+  /// scenario file's directory), else a file of the bundled robot folder (bundled.hpp).
   std::string urdf_path;
   std::string urdf_file;
-  /// (Urdf) the base and tip links actually used (the loader's defaults when not given).
+  bool urdf_bundled = false;  ///< urdf_file was found in the bundled robot folder
+  /// (Urdf) the base and tip links actually used (the bundled file's arm, then the
+  /// loader's defaults, when not given).
   std::string base_link;
   std::string tip_link;
   /// (Inline) the DH convention of the table.

@@ -60,6 +60,7 @@
 // on several threads.
 #pragma once
 
+#include "ftforce/bundled.hpp"
 #include "ftforce/chain.hpp"
 
 #include <string>
@@ -80,6 +81,12 @@ struct LoadReport {
 
 /// Reads and converts a URDF file. Throws std::runtime_error / std::invalid_argument.
 LoadReport load_file(const std::string& path, const Options& options = {});
+
+/// Resolves `name` as a path or a bundled file name (bundled::locate_urdf, relative paths
+/// against `base_dir`) and loads it; a bundled file's arm base and tip apply where
+/// `options` leaves them empty. `located`, when given, receives where the file was found.
+LoadReport load_named(const std::string& name, const Options& options = {}, const std::string& base_dir = "",
+                      bundled::LocatedUrdf* located = nullptr);
 
 /// Converts URDF text; `source_name` stands for the file in messages and the description.
 LoadReport load_string(const std::string& xml, const Options& options = {},
