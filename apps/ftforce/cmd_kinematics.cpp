@@ -1,7 +1,8 @@
 // apps/ftforce/cmd_kinematics.cpp — `ftforce kinematics`: the tool pose, the geometric
 // Jacobian and the gravity torque of a robot at one joint vector.
 //
-//   ftforce kinematics --robot NAME --q Q1,Q2,... [--deg] [--frame base|tool]
+//   ftforce kinematics --robot NAME | --urdf PATH_OR_BUNDLED_NAME [--base LINK] [--tip LINK]
+//                      --q Q1,Q2,... [--deg] [--frame base|tool]
 //                      [--format table|json] [--output PATH]
 //
 // JSON (keys fixed; q always in rad / m):
@@ -99,9 +100,14 @@ std::string render_table(const Chain& chain, const KinematicsResult& r) {
   out << "frame: " << to_string(r.frame)
       << (r.frame == Frame::Tool ? " (Jacobian in the tool axes)" : " (Jacobian in the base axes)") << "\n\n";
 
+  // Columns are joint numbers (names such as panda_joint1 do not fit a column); the
+  // names are listed whole, once.
+  out << "joints:";
+  for (int i = 0; i < chain.dof(); ++i) out << (i == 0 ? " " : ", ") << i + 1 << " " << chain.joint(i).name;
+  out << "\n\n";
   out << "joint values q [rad]" << per_joint << "\n";
-  out << "  " << std::setw(8) << "" << std::right;
-  for (const Joint& joint : chain.joints()) out << std::setw(12) << joint.name.substr(0, 11);
+  out << "  " << std::setw(8) << "joint" << std::right;
+  for (int i = 0; i < chain.dof(); ++i) out << std::setw(12) << i + 1;
   out << "\n";
   table_row(out, "q", r.q);
   out << "\n";
