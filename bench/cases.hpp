@@ -6,7 +6,7 @@
 // limits, manipulator force, human force within its limit). A benchmark iteration is one
 // set_state followed by every call of the case, on the next state of the list.
 //
-// The DH tables are typed in from ../shared/robots/DH.md (as tests/test_kdl.cpp does), so the
+// The DH tables are typed in from docs/robots.md (as tests/test_kdl.cpp does), so the
 // baseline builds its KDL chain from the published numbers and not from ftforce's model.
 #pragma once
 

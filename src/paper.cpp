@@ -1,5 +1,5 @@
 // paper.cpp — the case studies' inputs and the tables as printed in the paper
-// (../shared/paper/minimal-force-jump.txt), run through the Solver.
+// (cited in docs/paper-reproduction.md), run through the Solver.
 #include "ftforce/paper.hpp"
 
 #include "ftforce/robots.hpp"

@@ -1,5 +1,5 @@
 // robots.cpp — data of the built-in robots. Every table cites its source; the values are
-// the published ones, unrounded (see ../shared/robots/DH.md for the sources in full).
+// the published ones, unrounded (see docs/robots.md for the sources in full).
 #include "ftforce/robots.hpp"
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // test_kdl.cpp — kinematics against Orocos KDL, an independent implementation.
-// The KDL chains are built here from DH tables typed in from ../shared/robots/DH.md (not
+// The KDL chains are built here from DH tables typed in from docs/robots.md (not
 // from ftforce's Joint placements), so this also checks the numbers in src/robots.cpp:
 //   standard DH: one segment per joint, Joint(RotZ|TransZ) then
 //                KDL::Frame::DH(a, alpha, d, offset) (revolute: Rz(q) Rz(offset) Tz(d) Tx(a) Rx(alpha))

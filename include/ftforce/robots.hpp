@@ -1,6 +1,6 @@
 // ftforce/robots.hpp — the built-in robot models, each from a published source.
 // Room: model layer (data only). The numbers and their sources are in src/robots.cpp and
-// ../shared/robots/DH.md.
+// docs/robots.md.
 #pragma once
 
 #include "ftforce/chain.hpp"

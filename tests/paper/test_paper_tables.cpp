@@ -1,5 +1,5 @@
 // tests/paper/test_paper_tables.cpp — the paper's case studies, number by number.
-// The printed values are typed here from the paper (../shared/paper/minimal-force-jump.txt),
+// The printed values are typed here from the paper (the paper, cited in docs/paper-reproduction.md),
 // independently of src/paper.cpp, so a typo in either shows. Jumps are printed by the paper
 // as the shortfall F - F~ = -dF (NOTES.md, convention 5).
 #include "ftforce/paper.hpp"
