@@ -111,6 +111,20 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ftforceConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/ftforceConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftforce)
 
+# --- a Debian package (make package: build/ftforce_<version>_<arch>.deb) -----------------------
+# Depends is computed by dpkg-shlibdeps from the libraries the binaries link, not typed here.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME ftforce)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGE_CONTACT "ftforce developers <dev@ftforce.invalid>")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_OUTPUT_FILE_PREFIX ${CMAKE_CURRENT_BINARY_DIR})
+include(CPack)
+
 # --- tests and benchmarks --------------------------------------------------------------------
 if(FTFORCE_BUILD_TESTS)
   enable_testing()

@@ -1,17 +1,19 @@
 # The two commands of the README, over CMake:
 #   make run   installs what is missing, builds, and runs the main job (the paper's case studies)
 #   make test  installs what is missing, builds, and runs the whole suite (also under ASan+UBSan,
-#              and the fuzz targets over their corpus)
+#              the fuzz targets over their corpus, and a check of the Debian package)
+#   make package  builds build/ftforce_<version>_<arch>.deb
 BUILD      ?= build
 BUILD_SAN  ?= build-sanitize
 BUILD_FUZZ ?= build-fuzz
 JOBS       ?= $(shell nproc)
 # Debian packages the build needs, by name (see README "Dependencies").
 DEPS := cmake make g++ clang libclang-rt-14-dev libeigen3-dev liburdfdom-dev libyaml-cpp-dev \
-        nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+        nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev \
+        dpkg-dev file
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build run test test-fast test-sanitize test-fuzz bench clean
+.PHONY: all deps build run test test-fast test-sanitize test-fuzz test-package package bench clean
 
 all: build
 
@@ -52,7 +54,16 @@ test-fuzz: deps
 	cmake --build $(BUILD_FUZZ) -j $(JOBS)
 	cmake --build $(BUILD_FUZZ) --target fuzz-smoke
 
-test: test-fast test-sanitize test-fuzz
+# The .deb (CPack), then its contents, its computed Depends and its CLI, extracted into a
+# temporary folder: nothing is installed on the machine.
+package: build
+	rm -f $(BUILD)/ftforce_*.deb
+	cmake --build $(BUILD) --target package
+
+test-package: package
+	bash tests/package/check_deb.sh $(BUILD)/ftforce_*.deb
+
+test: test-fast test-package test-sanitize test-fuzz
 
 bench: build
 	./$(BUILD)/bench/ftforce_bench --benchmark_repetitions=5

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# tests/package/check_deb.sh DEB — the Debian package carries everything and works alone:
+# its file list has the CLI, the library, the headers, the CMake package and the robot files;
+# its Depends was computed (names the runtime libraries the CLI links); and the CLI,
+# extracted into a fresh temporary folder (nothing is installed on the machine), runs the
+# paper's tables and reads a bundled URDF by name, from a working folder with no source tree.
+set -euo pipefail
+deb=${1:?usage: check_deb.sh ftforce_VERSION_ARCH.deb}
+fail() { echo "check_deb: FAIL: $*" >&2; exit 1; }
+
+contents=$(dpkg-deb --contents "$deb")
+for path in ./usr/bin/ftforce ./usr/include/ftforce/ftforce.hpp ./usr/share/ftforce/robots/ur-noetic_ur5e.urdf \
+            ./usr/share/ftforce/robots/README.md ./usr/share/ftforce/robots/LICENSES/Apache-2.0.txt; do
+  grep -q " ${path}\$" <<<"$contents" || fail "$deb lacks $path"
+done
+grep -qE ' \./usr/lib/.*libftforce\.a$' <<<"$contents" || fail "$deb lacks the library"
+grep -qE ' \./usr/lib/.*cmake/ftforce/ftforceConfig\.cmake$' <<<"$contents" || fail "$deb lacks the CMake package"
+
+depends=$(dpkg-deb --field "$deb" Depends)
+for lib in libc6 libyaml-cpp liburdfdom-model; do
+  grep -q "$lib" <<<"$depends" || fail "Depends ($depends) does not name $lib"
+done
+
+root=$(mktemp -d)
+trap 'rm -rf "$root"' EXIT
+dpkg-deb -x "$deb" "$root/pkg"
+mkdir "$root/work"
+cd "$root/work"
+cli="$root/pkg/usr/bin/ftforce"
+"$cli" paper | grep -q "44 of 52 printed values reproduced" || fail "the packaged 'ftforce paper' does not reproduce the tables"
+"$cli" kinematics --urdf ur-noetic_ur5e.urdf --q 0,-1.2,1.5,0,1.5,0 --format json | grep -q '"robot": "ur5e_robot"' \
+  || fail "the packaged CLI does not read the bundled ur-noetic_ur5e.urdf"
+folder=$("$cli" robots --format json | grep '"urdf_folder"')
+grep -q "\"$root/pkg/usr/share/ftforce/robots\"" <<<"$folder" || fail "the packaged CLI reads robots from elsewhere: $folder"
+echo "check_deb: $(basename "$deb"): contents, Depends ($depends) and the extracted CLI are right"
