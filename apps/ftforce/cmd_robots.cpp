@@ -112,11 +112,11 @@ std::string render_table() {
   const std::string dir = bundled::robots_dir();
   out << "\nbundled URDF files (--urdf FILE, or robot: {urdf: FILE} in a scenario), in "
       << (dir.empty() ? "no folder: none found (set FTFORCE_ROBOTS_DIR)" : dir) << "\n";
-  out << std::left << std::setw(38) << "file" << std::setw(5) << "dof" << std::setw(34) << "base -> tip"
+  out << std::left << std::setw(38) << "file" << std::setw(5) << "dof" << std::setw(36) << "base -> tip"
       << "robot\n";
   for (const BundledListing& row : list_bundled(dir)) {
     out << std::left << std::setw(38) << row.entry->file << std::setw(5)
-        << (row.problem.empty() ? std::to_string(row.dof) : "-") << std::setw(34)
+        << (row.problem.empty() ? std::to_string(row.dof) : "-") << std::setw(36)
         << (row.entry->base_link + " -> " + row.entry->tip_link) << row.entry->robot;
     if (!row.problem.empty()) out << " (cannot be loaded: " << one_line(row.problem) << ")";
     out << "\n";
