@@ -8,7 +8,8 @@ BUILD_FUZZ ?= build-fuzz
 JOBS       ?= $(shell nproc)
 # Debian packages the build needs, by name (see README "Dependencies").
 DEPS := cmake make g++ clang libclang-rt-14-dev libeigen3-dev liburdfdom-dev libyaml-cpp-dev \
-        nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+        nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev \
+        python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest python3-hypothesis
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps build run test test-fast test-sanitize test-fuzz bench clean
@@ -39,7 +40,8 @@ test-fast: build
 # the property tests read FTFORCE_CASES_SCALE).
 test-sanitize: deps
 	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-	  -DFTFORCE_SANITIZE=ON -DFTFORCE_EIGEN_NO_MALLOC=ON -DFTFORCE_BUILD_BENCH=OFF
+	  -DFTFORCE_SANITIZE=ON -DFTFORCE_EIGEN_NO_MALLOC=ON -DFTFORCE_BUILD_BENCH=OFF \
+	  -DFTFORCE_BUILD_PYTHON=OFF
 	cmake --build $(BUILD_SAN) -j $(JOBS)
 	cd $(BUILD_SAN) && FTFORCE_CASES_SCALE=0.1 ctest --output-on-failure -j $(JOBS)
 
@@ -48,7 +50,7 @@ test-sanitize: deps
 # libFuzzer targets (clang), run over their seed corpus only: seconds, not minutes.
 test-fuzz: deps
 	CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTFORCE_BUILD_FUZZ=ON \
-	  -DFTFORCE_BUILD_TESTS=OFF -DFTFORCE_BUILD_BENCH=OFF
+	  -DFTFORCE_BUILD_TESTS=OFF -DFTFORCE_BUILD_BENCH=OFF -DFTFORCE_BUILD_PYTHON=OFF
 	cmake --build $(BUILD_FUZZ) -j $(JOBS)
 	cmake --build $(BUILD_FUZZ) --target fuzz-smoke
 

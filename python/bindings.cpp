@@ -1,0 +1,962 @@
+// python/bindings.cpp — the `ftforce._core` extension: pybind11 bindings over the C++ core.
+// Room: a binding layer only. Every number comes from the library (kinematics, Solver,
+// report::to_json); this file converts arguments (with errors that name the argument and the
+// expected shape), builds C++ values and copies results into numpy arrays.
+// Joints are 0-based here as in the C++ API; solve_scenario's JSON is 1-based, as the CLI's.
+#include "ftforce/ftforce.hpp"
+#include "ftforce/report.hpp"
+#include "ftforce/scenario.hpp"
+#include "ftforce/urdf.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#ifndef FTFORCE_VERSION
+#define FTFORCE_VERSION "0.0.0"
+#endif
+
+namespace py = pybind11;
+using namespace ftforce;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+py::handle status_type;  // ftforce.Status (an enum.IntEnum), set at import
+
+py::object status_object(Status status) { return status_type(static_cast<int>(status)); }
+
+[[noreturn]] void value_error(const std::string& message) { throw py::value_error(message); }
+
+std::string shape_text(const std::vector<py::ssize_t>& shape) {
+  std::ostringstream out;
+  out << "(";
+  for (std::size_t i = 0; i < shape.size(); ++i) out << (i ? ", " : "") << shape[i];
+  out << (shape.size() == 1 ? ",)" : ")");
+  return out.str();
+}
+
+std::string shape_of(const py::array& a) {
+  return shape_text(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()));
+}
+
+// Any array-like of real numbers as a C-contiguous float64 array. Refuses what numpy would
+// only convert by parsing or dropping information (strings, complex, objects).
+Array as_array(py::handle object, const std::string& name, const std::string& expected) {
+  py::array raw;
+  try {
+    raw = py::module_::import("numpy").attr("asarray")(object);
+  } catch (py::error_already_set&) {
+    value_error(name + ": expected an array of numbers with shape " + expected);
+  }
+  const char kind = raw.dtype().kind();
+  if (kind != 'b' && kind != 'i' && kind != 'u' && kind != 'f') {
+    value_error(name + ": expected an array of numbers with shape " + expected + ", got dtype " +
+                py::str(raw.dtype()).cast<std::string>());
+  }
+  return Array::ensure(raw);
+}
+
+// A vector of exactly `n` numbers.
+Array vector_arg(py::handle object, const std::string& name, py::ssize_t n) {
+  const std::string expected = shape_text({n});
+  Array a = as_array(object, name, expected);
+  if (a.ndim() != 1 || a.shape(0) != n) value_error(name + ": expected shape " + expected + ", got " + shape_of(a));
+  return a;
+}
+
+// A matrix of shape (rows, cols); with `broadcast`, a single row (cols,) stands for every row.
+// Returned with a row stride of 0 in the broadcast case (stride() says which).
+struct Rows {
+  Array array;
+  bool broadcast = false;
+  const double* row(py::ssize_t i, py::ssize_t cols) const {
+    return array.data() + (broadcast ? 0 : i * cols);
+  }
+};
+
+Rows rows_arg(py::handle object, const std::string& name, py::ssize_t rows, py::ssize_t cols, bool broadcast) {
+  const std::string expected = shape_text({rows, cols}) + (broadcast ? " or " + shape_text({cols}) : "");
+  Array a = as_array(object, name, expected);
+  if (a.ndim() == 2 && a.shape(0) == rows && a.shape(1) == cols) return {a, false};
+  if (broadcast && a.ndim() == 1 && a.shape(0) == cols) return {a, true};
+  value_error(name + ": expected shape " + expected + ", got " + shape_of(a));
+}
+
+Transform transform_arg(py::handle object, const std::string& name) {
+  Array a = as_array(object, name, "(4, 4)");
+  if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) {
+    value_error(name + ": expected shape (4, 4), got " + shape_of(a));
+  }
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = a.at(r, c);
+  const Eigen::Matrix3d rot = m.topLeftCorner<3, 3>();
+  const bool rigid = m.allFinite() && m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1), 0.0) &&
+                     (rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm() < 1e-9 && rot.determinant() > 0;
+  if (!rigid) value_error(name + ": expected a rigid transform (rotation and translation, last row [0, 0, 0, 1])");
+  Transform t = Transform::Identity();
+  t.matrix() = m;
+  return t;
+}
+
+template <class Vector>
+py::array_t<double> to_numpy(const Vector& v, Eigen::Index expected = -1) {
+  const Eigen::Index n = expected < 0 ? v.size() : expected;
+  py::array_t<double> out(n);
+  double* p = out.mutable_data();
+  for (Eigen::Index i = 0; i < n; ++i) p[i] = v.size() == n ? v[i] : kNaN;
+  return out;
+}
+
+py::array_t<double> matrix_numpy(const Eigen::Ref<const Eigen::MatrixXd>& m) {
+  py::array_t<double> out({m.rows(), m.cols()});
+  auto view = out.mutable_unchecked<2>();
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c) view(r, c) = m(r, c);
+  return out;
+}
+
+py::array_t<double> transform_numpy(const Transform& t) { return matrix_numpy(t.matrix()); }
+
+Frame frame_arg(const std::string& frame) {
+  if (frame == "tool") return Frame::Tool;
+  if (frame == "base") return Frame::Base;
+  value_error("frame: '" + frame + "' is not one of: tool, base");
+}
+
+Strategy strategy_arg(const std::string& name) {
+  const std::optional<Strategy> s = strategy_from_string(name.c_str());
+  if (!s) value_error("strategy: '" + name + "' is not one of: robot_first, human_first, optimal");
+  return *s;
+}
+
+Prefer prefer_arg(const std::string& name) {
+  if (name == "robot") return Prefer::Robot;
+  if (name == "human") return Prefer::Human;
+  value_error("prefer: '" + name + "' is not one of: robot, human");
+}
+
+std::vector<int> joint_list(py::handle object, const std::string& name) {
+  if (py::isinstance<py::bool_>(object)) value_error(name + ": expected a joint index or a sequence of joint indices (0-based)");
+  if (py::isinstance<py::int_>(object) || py::hasattr(object, "__index__")) {
+    try {
+      return {py::cast<int>(object)};
+    } catch (py::cast_error&) {
+    }
+  }
+  std::vector<int> out;
+  try {
+    for (py::handle item : py::iter(object)) {
+      if (py::isinstance<py::bool_>(item) || !(py::isinstance<py::int_>(item) || py::hasattr(item, "__index__"))) {
+        throw py::cast_error();
+      }
+      out.push_back(py::cast<int>(py::module_::import("operator").attr("index")(item)));
+    }
+  } catch (py::error_already_set&) {
+    value_error(name + ": expected a joint index or a sequence of joint indices (0-based)");
+  } catch (py::cast_error&) {
+    value_error(name + ": expected a joint index or a sequence of joint indices (0-based)");
+  }
+  return out;
+}
+
+// A FaultSet from 0-based joints; an index outside [0, kMaxDof) makes the set invalid, and the
+// Solver then answers Status::InvalidInput (reported in the result, not raised).
+FaultSet fault_set(const std::vector<int>& joints) {
+  FaultSet set;
+  for (int j : joints) set.add(j);
+  return set;
+}
+
+std::vector<std::string> component_names(const ForceTask& task) {
+  std::vector<std::string> out;
+  for (Component c : task.components) out.emplace_back(to_string(c));
+  return out;
+}
+
+std::vector<std::string> joint_names(const Chain& chain) {
+  std::vector<std::string> out;
+  for (const Joint& j : chain.joints()) out.push_back(j.name);
+  return out;
+}
+
+Eigen::VectorXd q_arg(const Chain& chain, py::handle q) {
+  Array a = vector_arg(q, "q", chain.dof());
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), chain.dof());
+}
+
+// ---- the Solver's Python face -------------------------------------------------------------
+
+// What solve() returns: the C++ Result plus what is needed to name its joints and components.
+struct PyResult {
+  Result result;
+  std::vector<int> task_joints;        // chain joint of each task joint
+  std::vector<std::string> components;
+  std::string message;                 // why, when status < 0
+  int m = 0, nt = 0;
+
+  bool answered() const { return result.status >= Status::Ok; }
+  template <class Vector>
+  py::array_t<double> vec(const Vector& v, int n) const {
+    if (!answered()) return to_numpy(TaskVector(), n);  // NaN: no answer
+    return to_numpy(v, n);
+  }
+  py::list joint_flags(std::uint32_t mask, bool always = false) const {
+    py::list out;
+    if (!answered() && !always) return out;
+    for (int i = 0; i < nt; ++i)
+      if ((mask >> i) & 1u) out.append(task_joints[static_cast<std::size_t>(i)]);
+    return out;
+  }
+  py::list component_flags(std::uint32_t mask) const {
+    py::list out;
+    if (!answered()) return out;
+    for (int i = 0; i < m; ++i)
+      if ((mask >> i) & 1u) out.append(components[static_cast<std::size_t>(i)]);
+    return out;
+  }
+};
+
+Cooperation make_state(const Solver& solver, py::handle q, py::handle manipulator_force, py::handle torque,
+                       py::handle human_force, py::handle human_min, py::handle human_max) {
+  const int m = solver.task_size(), nt = solver.task_joint_count();
+  if (manipulator_force.is_none() == torque.is_none()) {
+    value_error("give exactly one of manipulator_force (shape " + shape_text({m}) + ") and torque (shape " +
+                shape_text({nt}) + ")");
+  }
+  Cooperation c;
+  c.q = q_arg(solver.chain(), q);
+  if (!manipulator_force.is_none()) {
+    Array a = vector_arg(manipulator_force, "manipulator_force", m);
+    c.manipulator_force = Eigen::Map<const Eigen::VectorXd>(a.data(), m);
+  } else {
+    Array a = vector_arg(torque, "torque", nt);
+    c.torque = Eigen::Map<const Eigen::VectorXd>(a.data(), nt);
+  }
+  auto task_vector = [&](py::handle object, const char* name, double fill) {
+    TaskVector v = TaskVector::Constant(m, fill);
+    if (!object.is_none()) {
+      Array a = vector_arg(object, name, m);
+      v = Eigen::Map<const Eigen::VectorXd>(a.data(), m);
+    }
+    return v;
+  };
+  c.human_force = task_vector(human_force, "human_force", 0.0);
+  c.human_min = task_vector(human_min, "human_min", -kInf);
+  c.human_max = task_vector(human_max, "human_max", kInf);
+  return c;
+}
+
+Solver make_solver(const Chain& chain, const std::vector<std::string>& components, py::handle joints,
+                   const std::string& frame, py::handle torque_limits, bool gravity, const std::string& prefer,
+                   py::handle weights, double rank_tolerance, double jump_tolerance, int max_iterations,
+                   bool fast_paths) {
+  if (!weights.is_none()) {
+    value_error("weights: not supported by this version of the C++ Solver (the optimum is lexicographic); pass None");
+  }
+  ForceTask task;
+  task.frame = frame_arg(frame);
+  task.components.clear();
+  for (const std::string& name : components) {
+    const std::optional<Component> c = component_from_string(name);
+    if (!c) value_error("components: '" + name + "' is not one of: fx, fy, fz, mx, my, mz");
+    task.components.push_back(*c);
+  }
+  if (!joints.is_none()) task.joints = joint_list(joints, "joints");
+  task.rank_tolerance = rank_tolerance;
+  // The task joints as the Solver will use them (resolve_task throws naming the problem).
+  const ForceTask resolved = resolve_task(chain, task);
+  const auto nt = static_cast<py::ssize_t>(resolved.joints.size());
+
+  SolverOptions options;
+  options.gravity = gravity;
+  options.prefer = prefer_arg(prefer);
+  options.jump_tolerance = jump_tolerance;
+  options.max_iterations = max_iterations;
+  options.fast_paths = fast_paths;
+  if (py::isinstance<py::str>(torque_limits)) {
+    if (torque_limits.cast<std::string>() != "none") {
+      value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
+    }
+    options.no_torque_limits = true;
+  } else if (!torque_limits.is_none()) {
+    py::sequence pair;
+    try {
+      pair = torque_limits.cast<py::sequence>();
+    } catch (py::cast_error&) {
+      value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
+    }
+    if (pair.size() != 2) value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
+    auto side = [&](py::handle object, const char* name) {
+      Array a = as_array(object, name, "() or " + shape_text({nt}));
+      TaskJointVector v(nt);
+      if (a.ndim() == 0) {
+        v.setConstant(*a.data());
+      } else if (a.ndim() == 1 && a.shape(0) == nt) {
+        v = Eigen::Map<const Eigen::VectorXd>(a.data(), nt);
+      } else {
+        value_error(std::string(name) + ": expected a number or shape " + shape_text({nt}) + ", got " + shape_of(a));
+      }
+      return v;
+    };
+    options.torque_min = side(pair[0], "torque_limits[0]");
+    options.torque_max = side(pair[1], "torque_limits[1]");
+  }
+  return Solver(chain, task, options);
+}
+
+PyResult wrap_result(const Solver& solver, const Cooperation& state, const Result& result) {
+  PyResult out;
+  out.result = result;
+  out.task_joints = solver.task().joints;
+  out.components = component_names(solver.task());
+  out.m = solver.task_size();
+  out.nt = solver.task_joint_count();
+  if (result.status < Status::Ok) {
+    out.message = report::explain(solver, state, result.status,
+                                  solver.has_state() ? &result.faults : nullptr, result.strategy);
+  }
+  return out;
+}
+
+// ---- batch -----------------------------------------------------------------------------------
+
+struct BatchOutput {
+  std::vector<std::pair<std::string, py::array>> arrays;
+  double* add(const std::string& name, py::ssize_t n, py::ssize_t cols) {
+    py::array_t<double> a = cols < 0 ? py::array_t<double>(n) : py::array_t<double>({n, cols});
+    arrays.emplace_back(name, a);
+    return a.mutable_data();
+  }
+  bool* add_flags(const std::string& name, py::ssize_t n, py::ssize_t cols) {
+    py::array_t<bool> a({n, cols});
+    arrays.emplace_back(name, a);
+    return a.mutable_data();
+  }
+  std::int32_t* add_ints(const std::string& name, py::ssize_t n) {
+    py::array_t<std::int32_t> a(n);
+    arrays.emplace_back(name, a);
+    return a.mutable_data();
+  }
+};
+
+py::dict solve_batch(const Solver& solver, py::handle q, py::handle manipulator_force, py::handle torque,
+                     py::handle human_force, py::handle human_min, py::handle human_max, py::handle faults,
+                     const std::string& strategy_name, py::handle threads) {
+  const py::ssize_t n = solver.chain().dof(), m = solver.task_size(), nt = solver.task_joint_count();
+  Array qa = as_array(q, "q", "(N, " + std::to_string(n) + ")");
+  if (qa.ndim() != 2 || qa.shape(1) != n) {
+    value_error("q: expected shape (N, " + std::to_string(n) + "), got " + shape_of(qa));
+  }
+  const py::ssize_t rows = qa.shape(0);
+  if (manipulator_force.is_none() == torque.is_none()) {
+    value_error("give exactly one of manipulator_force (shape " + shape_text({rows, m}) + ") and torque (shape " +
+                shape_text({rows, nt}) + ")");
+  }
+  const bool by_force = !manipulator_force.is_none();
+  const Rows effort = by_force ? rows_arg(manipulator_force, "manipulator_force", rows, m, false)
+                               : rows_arg(torque, "torque", rows, nt, false);
+  auto task_rows = [&](py::handle object, const char* name, double fill) {
+    if (object.is_none()) return Rows{Array(std::vector<py::ssize_t>{m}), true};
+    (void)fill;
+    return rows_arg(object, name, rows, m, true);
+  };
+  Rows hf = task_rows(human_force, "human_force", 0.0);
+  Rows hmin = task_rows(human_min, "human_min", -kInf);
+  Rows hmax = task_rows(human_max, "human_max", kInf);
+  if (human_force.is_none()) std::fill_n(hf.array.mutable_data(), m, 0.0);
+  if (human_min.is_none()) std::fill_n(hmin.array.mutable_data(), m, -kInf);
+  if (human_max.is_none()) std::fill_n(hmax.array.mutable_data(), m, kInf);
+  const FaultSet fault = fault_set(joint_list(faults, "faults"));
+  const Strategy strategy = strategy_arg(strategy_name);
+
+  int workers = 0;
+  if (threads.is_none()) {
+    workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  } else {
+    workers = py::cast<int>(threads);
+    if (workers < 1) value_error("threads: expected None or a number >= 1, got " + std::to_string(workers));
+  }
+  workers = static_cast<int>(std::clamp<py::ssize_t>(rows, 1, workers));
+
+  BatchOutput out;
+  std::int32_t* status = out.add_ints("status", rows);
+  std::int32_t* rank_after = out.add_ints("rank_after", rows);
+  std::int32_t* iterations = out.add_ints("iterations", rows);
+  double* task_force = out.add("task_force", rows, m);
+  double* jump_at_fault = out.add("jump_at_fault", rows, m);
+  double* torque_out = out.add("torque", rows, nt);
+  double* torque_change = out.add("torque_change", rows, nt);
+  double* manip = out.add("manipulator_force", rows, m);
+  double* human = out.add("human_force", rows, m);
+  double* human_change = out.add("human_change", rows, m);
+  double* final_jump = out.add("final_jump", rows, m);
+  double* final_norm = out.add("final_jump_norm", rows, -1);
+  bool* saturated = out.add_flags("human_saturated", rows, m);
+  bool* human_active = out.add_flags("human_active", rows, m);
+  bool* violation = out.add_flags("torque_violation", rows, nt);
+  bool* torque_active = out.add_flags("torque_active", rows, nt);
+
+  // One Solver copy per thread (a Solver is not thread-safe); the caller's is left untouched.
+  std::vector<Solver> solvers(static_cast<std::size_t>(workers), solver);
+  auto work = [&](int w) {
+    Solver& s = solvers[static_cast<std::size_t>(w)];
+    const py::ssize_t begin = rows * w / workers, end = rows * (w + 1) / workers;
+    Cooperation c;
+    Result r;
+    for (py::ssize_t i = begin; i < end; ++i) {
+      c.q = Eigen::Map<const Eigen::VectorXd>(qa.data() + i * n, n);
+      if (by_force) {
+        c.manipulator_force = Eigen::Map<const Eigen::VectorXd>(effort.row(i, m), m);
+        c.torque.resize(0);
+      } else {
+        c.torque = Eigen::Map<const Eigen::VectorXd>(effort.row(i, nt), nt);
+        c.manipulator_force.resize(0);
+      }
+      c.human_force = Eigen::Map<const Eigen::VectorXd>(hf.row(i, m), m);
+      c.human_min = Eigen::Map<const Eigen::VectorXd>(hmin.row(i, m), m);
+      c.human_max = Eigen::Map<const Eigen::VectorXd>(hmax.row(i, m), m);
+      const Status st = s.solve(c, fault, strategy, r);
+      const bool ok = st >= Status::Ok;
+      status[i] = static_cast<std::int32_t>(st);
+      rank_after[i] = ok ? r.rank_after : -1;
+      iterations[i] = ok ? r.iterations : 0;
+      final_norm[i] = ok ? r.final_jump_norm : kNaN;
+      for (py::ssize_t k = 0; k < m; ++k) {
+        const py::ssize_t at = i * m + k;
+        task_force[at] = ok ? s.task_force()[k] : kNaN;
+        jump_at_fault[at] = ok ? r.jump_at_fault[k] : kNaN;
+        manip[at] = ok ? r.manipulator_force[k] : kNaN;
+        human[at] = ok ? r.human_force[k] : kNaN;
+        human_change[at] = ok ? r.human_change[k] : kNaN;
+        final_jump[at] = ok ? r.final_jump[k] : kNaN;
+        saturated[at] = ok && ((r.human_saturated >> k) & 1u);
+        human_active[at] = ok && ((r.human_active >> k) & 1u);
+      }
+      for (py::ssize_t k = 0; k < nt; ++k) {
+        const py::ssize_t at = i * nt + k;
+        torque_out[at] = ok ? r.torque[k] : kNaN;
+        torque_change[at] = ok ? r.torque_change[k] : kNaN;
+        violation[at] = ok && ((r.torque_violation >> k) & 1u);
+        torque_active[at] = ok && ((r.torque_active >> k) & 1u);
+      }
+    }
+  };
+  {
+    py::gil_scoped_release release;
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(workers - 1));
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+    work(0);
+    for (std::thread& t : pool) t.join();
+  }
+  py::dict result;
+  for (auto& [name, array] : out.arrays) result[py::str(name)] = array;
+  return result;
+}
+
+// ---- robots ----------------------------------------------------------------------------------
+
+JointType joint_type_arg(const std::string& name, const std::string& where) {
+  if (name == "revolute") return JointType::Revolute;
+  if (name == "prismatic") return JointType::Prismatic;
+  value_error(where + ".type: '" + name + "' is not one of: revolute, prismatic");
+}
+
+double number(py::handle object, const std::string& name) {
+  try {
+    if (py::isinstance<py::str>(object) || py::isinstance<py::bool_>(object)) throw py::cast_error();
+    return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(object)));
+  } catch (py::error_already_set&) {
+  } catch (py::cast_error&) {
+  }
+  value_error(name + ": expected a number");
+}
+
+Chain make_dh(py::handle rows, const std::string& convention, const std::string& name, py::handle base,
+              py::handle tool) {
+  DhConvention conv = DhConvention::Standard;
+  if (convention == "modified") {
+    conv = DhConvention::Modified;
+  } else if (convention != "standard") {
+    value_error("convention: '" + convention + "' is not one of: standard, modified");
+  }
+  std::vector<DhRow> table;
+  struct Extra {
+    std::string name;
+    double q_min = -kInf, q_max = kInf, torque_min = -kInf, torque_max = kInf;
+    std::optional<Inertial> inertial;
+  };
+  std::vector<Extra> extras;
+  std::size_t index = 0;
+  for (py::handle row : py::iter(rows)) {
+    const std::string where = "rows[" + std::to_string(index) + "]";
+    DhRow r;
+    Extra e;
+    if (py::isinstance<py::dict>(row)) {
+      for (auto [key_obj, value] : row.cast<py::dict>()) {
+        const std::string key = py::str(key_obj);
+        const std::string field = where + "." + key;
+        if (key == "a") r.a = number(value, field);
+        else if (key == "alpha") r.alpha = number(value, field);
+        else if (key == "d") r.d = number(value, field);
+        else if (key == "theta") r.theta = number(value, field);
+        else if (key == "offset") r.offset = number(value, field);
+        else if (key == "type") r.type = joint_type_arg(py::str(value), where);
+        else if (key == "name") e.name = py::str(value);
+        else if (key == "q_min") e.q_min = number(value, field);
+        else if (key == "q_max") e.q_max = number(value, field);
+        else if (key == "torque_min") e.torque_min = number(value, field);
+        else if (key == "torque_max") e.torque_max = number(value, field);
+        else if (key == "torque_limit") {
+          const double limit = number(value, field);
+          e.torque_min = -limit;
+          e.torque_max = limit;
+        } else if (key == "mass") {
+          if (!e.inertial) e.inertial = Inertial{};
+          e.inertial->mass = number(value, field);
+        } else if (key == "com") {
+          if (!e.inertial) e.inertial = Inertial{};
+          Array a = vector_arg(value, field, 3);
+          e.inertial->com = Eigen::Map<const Eigen::Vector3d>(a.data());
+        } else if (key == "inertia") {
+          if (!e.inertial) e.inertial = Inertial{};
+          Array a = as_array(value, field, "(3, 3)");
+          if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
+            value_error(field + ": expected shape (3, 3), got " + shape_of(a));
+          }
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) e.inertial->inertia(i, j) = a.at(i, j);
+        } else {
+          value_error(field + ": unknown key (expected a, alpha, d, theta, offset, type, name, q_min, q_max, "
+                      "torque_min, torque_max, torque_limit, mass, com, inertia)");
+        }
+      }
+    } else {
+      Array a = as_array(row, where, "(4,) [a, alpha, d, offset] or a dict");
+      if (a.ndim() != 1 || a.shape(0) != 4) {
+        value_error(where + ": expected shape (4,) [a, alpha, d, offset] or a dict, got " + shape_of(a));
+      }
+      r.a = a.at(0);
+      r.alpha = a.at(1);
+      r.d = a.at(2);
+      r.offset = a.at(3);
+    }
+    table.push_back(r);
+    extras.push_back(e);
+    ++index;
+  }
+  const Transform b = base.is_none() ? Transform::Identity() : transform_arg(base, "base");
+  const Transform t = tool.is_none() ? Transform::Identity() : transform_arg(tool, "tool");
+  const std::string description = std::string(to_string(conv)) + " DH table from Python";
+  const Chain plain = conv == DhConvention::Standard ? dh::standard(name, table, b, t, description)
+                                                     : dh::modified(name, table, b, t, description);
+  std::vector<Joint> joints = plain.joints();
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (!extras[i].name.empty()) joints[i].name = extras[i].name;
+    joints[i].q_min = extras[i].q_min;
+    joints[i].q_max = extras[i].q_max;
+    joints[i].torque_min = extras[i].torque_min;
+    joints[i].torque_max = extras[i].torque_max;
+    joints[i].inertial = extras[i].inertial;
+  }
+  return Chain(name, std::move(joints), b, t, description);
+}
+
+[[noreturn]] void file_error(const std::string& path, const std::string& message) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    PyErr_SetString(PyExc_FileNotFoundError, message.c_str());
+    throw py::error_already_set();
+  }
+  value_error(message);
+}
+
+Chain load_urdf(const std::string& path, const std::optional<std::string>& base, const std::optional<std::string>& tip) {
+  urdf::Options options;
+  if (base) options.base_link = *base;
+  if (tip) options.tip_link = *tip;
+  std::optional<urdf::LoadReport> loaded;
+  try {
+    loaded.emplace(urdf::load_file(path, options));
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::runtime_error& error) {
+    file_error(path, error.what());
+  }
+  for (const std::string& warning : loaded->warnings) {
+    if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0) throw py::error_already_set();
+  }
+  return loaded->chain;
+}
+
+py::dict frames(const Chain& chain, py::handle q) {
+  const Eigen::VectorXd qv = q_arg(chain, q);
+  Kinematics fk;
+  forward_kinematics(chain, qv, fk);
+  const py::ssize_t n = chain.dof();
+  py::array_t<double> motion({n, py::ssize_t{4}, py::ssize_t{4}}), link({n, py::ssize_t{4}, py::ssize_t{4}});
+  auto mv = motion.mutable_unchecked<3>();
+  auto lv = link.mutable_unchecked<3>();
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) {
+        mv(i, r, c) = fk.motion[static_cast<std::size_t>(i)].matrix()(r, c);
+        lv(i, r, c) = fk.link[static_cast<std::size_t>(i)].matrix()(r, c);
+      }
+  py::dict out;
+  out["base"] = transform_numpy(chain.base());
+  out["motion"] = motion;
+  out["link"] = link;
+  out["tool"] = transform_numpy(fk.tool);
+  return out;
+}
+
+template <class Get>
+py::tuple limit_pair(const Chain& chain, Get get) {
+  py::array_t<double> lo(chain.dof()), hi(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    const auto [a, b] = get(chain.joint(i));
+    lo.mutable_data()[i] = a;
+    hi.mutable_data()[i] = b;
+  }
+  return py::make_tuple(lo, hi);
+}
+
+// ---- scenarios -------------------------------------------------------------------------------
+
+Scenario load_scenario(const std::string& path) {
+  try {
+    return load_scenario_file(path);
+  } catch (const ScenarioError& error) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+      PyErr_SetString(PyExc_FileNotFoundError, error.what());
+      throw py::error_already_set();
+    }
+    throw;
+  }
+}
+
+py::object optional_vector(const TaskVector& v) { return v.size() ? py::object(to_numpy(v)) : py::none(); }
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "ftforce's C++ core (pybind11). Use the `ftforce` package, which re-exports all of this.";
+  m.attr("__version__") = FTFORCE_VERSION;
+  m.attr("MAX_DOF") = kMaxDof;
+  m.attr("MAX_TASK") = kMaxTask;
+
+  py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+  py::register_exception<report::SolveError>(m, "SolveError", PyExc_ValueError);
+
+  // Status as a Python enum.IntEnum (compares with ints: `result.status < 0`), values as C++.
+  {
+    py::list members;
+    for (Status st : {Status::Ok, Status::Degraded, Status::IterationLimit, Status::InvalidInput,
+                      Status::InfeasibleBeforeFault, Status::NoState}) {
+      static const char* const kNames[] = {"NoState", "InfeasibleBeforeFault", "InvalidInput", "Ok", "Degraded",
+                                           "IterationLimit"};
+      members.append(py::make_tuple(kNames[static_cast<int>(st) + 3], static_cast<int>(st)));
+    }
+    py::object status = py::module_::import("enum").attr("IntEnum")("Status", members, py::arg("module") = "ftforce");
+    status.attr("__doc__") =
+        "Outcome of a solve (C++ ftforce::Status), an IntEnum: Ok = 0 (the jump is recovered), Degraded = 1 (a jump "
+        "remains: limits or rank), IterationLimit = 2 (optimal stopped at its cap; feasible), InvalidInput = -1 (sizes, "
+        "NaN/inf, min > max, a locked joint outside the task, overflow), InfeasibleBeforeFault = -2 (the pre-fault "
+        "human force or motor torque already breaks its limits), NoState = -3. Below 0: no answer.";
+    m.attr("Status") = status;
+    status_type = status;
+    status_type.inc_ref();  // kept for the module's life
+  }
+
+  // ---- Chain
+  py::class_<Chain>(m, "Chain",
+                    "An immutable serial robot chain (C++ ftforce::Chain): revolute and prismatic joints, "
+                    "limits, optional link inertials. Joints are 0-based. Units: m, rad, N, N m, kg.")
+      .def_property_readonly("name", &Chain::name, "Robot name.")
+      .def_property_readonly("description", &Chain::description, "Free text: convention and source of the data.")
+      .def_property_readonly("dof", &Chain::dof, "Number of joints n.")
+      .def_property_readonly("joint_names", &joint_names, "Joint names, list of n str (0-based order).")
+      .def_property_readonly(
+          "joint_types",
+          [](const Chain& c) {
+            std::vector<std::string> out;
+            for (const Joint& j : c.joints()) out.emplace_back(to_string(j.type));
+            return out;
+          },
+          "Joint types, list of n str: 'revolute' or 'prismatic'.")
+      .def_property_readonly(
+          "limits", [](const Chain& c) { return limit_pair(c, [](const Joint& j) { return std::pair{j.q_min, j.q_max}; }); },
+          "Position limits (lower, upper): two arrays of shape (n,), rad or m; -inf/inf where the model has none.")
+      .def_property_readonly(
+          "torque_limits",
+          [](const Chain& c) { return limit_pair(c, [](const Joint& j) { return std::pair{j.torque_min, j.torque_max}; }); },
+          "Motor torque limits (min, max): two arrays of shape (n,), N m (N for prismatic); -inf/inf where none.")
+      .def_property_readonly("has_inertials", &Chain::has_inertials,
+                             "True when every link has mass data (gravity_torque is then defined).")
+      .def_property_readonly("gravity", [](const Chain& c) { return to_numpy(c.gravity()); },
+                             "Gravity acceleration in the base frame, shape (3,), m/s^2.")
+      .def_property_readonly("base", [](const Chain& c) { return transform_numpy(c.base()); },
+                             "World (base) frame to the frame before joint 0, shape (4, 4).")
+      .def_property_readonly("tool", [](const Chain& c) { return transform_numpy(c.tool()); },
+                             "Last link frame to the tool frame, shape (4, 4).")
+      .def("with_tool", [](const Chain& c, py::handle t) { return c.with_tool(transform_arg(t, "tool")); },
+           py::arg("tool"), "A copy with another tool transform (4, 4): how a TCP is added.")
+      .def("with_base", [](const Chain& c, py::handle t) { return c.with_base(transform_arg(t, "base")); },
+           py::arg("base"), "A copy with another base transform (4, 4).")
+      .def(
+          "with_gravity",
+          [](const Chain& c, py::handle g) {
+            Array a = vector_arg(g, "gravity", 3);
+            return c.with_gravity(Eigen::Map<const Eigen::Vector3d>(a.data()));
+          },
+          py::arg("gravity"), "A copy with another gravity vector, shape (3,), base frame, m/s^2.")
+      .def(
+          "forward_kinematics", [](const Chain& c, py::handle q) { return transform_numpy(tool_pose(c, q_arg(c, q))); },
+          py::arg("q"),
+          "Tool pose at q: q shape (n,) in rad (m for prismatic joints); returns the (4, 4) homogeneous "
+          "transform of the tool frame in the base frame (translation in m).")
+      .def(
+          "jacobian",
+          [](const Chain& c, py::handle q, const std::string& frame) {
+            return matrix_numpy(jacobian(c, q_arg(c, q), frame_arg(frame)));
+          },
+          py::arg("q"), py::arg("frame") = "tool",
+          "Geometric Jacobian at q, shape (6, n): rows [vx vy vz wx wy wz] of the tool origin, expressed "
+          "in frame 'tool' (Corke's jacobn) or 'base' (jacob0). tau = J.T @ F for a wrench F at the tool.")
+      .def(
+          "gravity_torque", [](const Chain& c, py::handle q) { return to_numpy(gravity_torque(c, q_arg(c, q))); },
+          py::arg("q"),
+          "Gravity torque G(q), shape (n,), N m (N for prismatic): what the motors give to hold the arm still. "
+          "ValueError when the model has no link inertials.")
+      .def("frames", &frames, py::arg("q"),
+           "Every frame at q, for drawing: dict with 'base' (4, 4), 'motion' (n, 4, 4) (joint i's motion frame: "
+           "z is its axis), 'link' (n, 4, 4) (link frame i) and 'tool' (4, 4), all in the base (world) frame.")
+      .def("__repr__", [](const Chain& c) {
+        return "<ftforce.Chain '" + c.name() + "', " + std::to_string(c.dof()) + " joints>";
+      });
+
+  m.def("robot", &robots::by_name, py::arg("name"),
+        "A built-in robot by name (see robot_names()), e.g. robot('puma560'). ValueError for an unknown name.");
+  m.def("robot_names", &robots::names, "Names of the built-in robots, in listing order.");
+  m.def("load_urdf", &load_urdf, py::arg("path"), py::arg("base") = py::none(), py::arg("tip") = py::none(),
+        "A Chain from a URDF file: the serial path from link `base` (default: the root) to link `tip` "
+        "(default: the unique tip). Loader warnings become UserWarning. FileNotFoundError for a missing "
+        "file, ValueError for a file or request that cannot be used.");
+  m.def("dh", &make_dh, py::arg("rows"), py::arg("convention") = "standard", py::arg("name") = "dh",
+        py::arg("base") = py::none(), py::arg("tool") = py::none(),
+        "A Chain from a DH table (one row per joint). A row is a dict with keys a (m), alpha (rad), d (m), "
+        "theta (rad, fixed angle of a prismatic joint), offset (rad or m), type ('revolute' | 'prismatic'), "
+        "and optionally name, q_min, q_max, torque_limit or torque_min/torque_max, mass (kg), com (3,) (m), "
+        "inertia (3, 3) (kg m^2); or 4 numbers [a, alpha, d, offset] of a revolute joint. convention: "
+        "'standard' (distal, Corke) or 'modified' (Craig: a and alpha are a_{i-1}, alpha_{i-1}).");
+
+  // ---- Result
+  py::class_<PyResult>(m, "Result",
+                       "One solve's answer (C++ ftforce::Result). Vectors over task components have shape (m,), over "
+                       "task joints (nt,) in task order; jumps are dF = F~ - F (after minus before), N and N m. "
+                       "When status < 0 there is no answer: every array is NaN and `message` says why.")
+      .def_property_readonly("status", [](const PyResult& r) { return status_object(r.result.status); },
+                             "A Status (IntEnum; < 0: no answer).")
+      .def_property_readonly("status_name", [](const PyResult& r) { return std::string(to_string(r.result.status)); },
+                             "The status as the JSON output names it: 'ok', 'degraded', ...")
+      .def_property_readonly("message", [](const PyResult& r) { return r.message; },
+                             "Why there is no answer (status < 0), as the CLI says it; '' otherwise.")
+      .def_property_readonly("strategy", [](const PyResult& r) { return std::string(to_string(r.result.strategy)); },
+                             "'robot_first', 'human_first' or 'optimal'.")
+      .def_property_readonly("faults", [](const PyResult& r) { return r.result.faults.joints(); },
+                             "The locked joints, 0-based chain indices.")
+      .def_property_readonly("rank_after", [](const PyResult& r) { return r.result.rank_after; }, "Rank of Pk.")
+      .def_property_readonly("jump_at_fault", [](const PyResult& r) { return r.vec(r.result.jump_at_fault, r.m); },
+                             "dF0 = -P_k tau_k, the jump before any compensation, shape (m,).")
+      .def_property_readonly("torque", [](const PyResult& r) { return r.vec(r.result.torque, r.nt); },
+                             "tau + U after compensation, shape (nt,), N m (locked joints: tau, unchanged).")
+      .def_property_readonly("torque_change", [](const PyResult& r) { return r.vec(r.result.torque_change, r.nt); },
+                             "U, shape (nt,), N m (zero for locked joints).")
+      .def_property_readonly("manipulator_force",
+                             [](const PyResult& r) { return r.vec(r.result.manipulator_force, r.m); },
+                             "Pk (tau + U), the arm's force afterwards, shape (m,).")
+      .def_property_readonly("human_force", [](const PyResult& r) { return r.vec(r.result.human_force, r.m); },
+                             "hF + dh, the human's total force afterwards, shape (m,).")
+      .def_property_readonly("human_change", [](const PyResult& r) { return r.vec(r.result.human_change, r.m); },
+                             "dh, shape (m,).")
+      .def_property_readonly("final_jump", [](const PyResult& r) { return r.vec(r.result.final_jump, r.m); },
+                             "dF after compensation, shape (m,).")
+      .def_property_readonly("final_jump_norm",
+                             [](const PyResult& r) { return r.answered() ? r.result.final_jump_norm : kNaN; },
+                             "Euclidean norm of final_jump.")
+      .def_property_readonly("locked", [](const PyResult& r) { return r.joint_flags(r.result.locked, true); },
+                             "Locked task joints, as 0-based chain joints.")
+      .def_property_readonly("human_saturated", [](const PyResult& r) { return r.component_flags(r.result.human_saturated); },
+                             "Components (names) where the human is at a limit and wanted more.")
+      .def_property_readonly("human_active", [](const PyResult& r) { return r.component_flags(r.result.human_active); },
+                             "(optimal) components (names) where the human is at a bound.")
+      .def_property_readonly("torque_active", [](const PyResult& r) { return r.joint_flags(r.result.torque_active); },
+                             "(optimal) 0-based chain joints at a torque bound.")
+      .def_property_readonly("torque_violation",
+                             [](const PyResult& r) { return r.joint_flags(r.result.torque_violation); },
+                             "0-based chain joints whose motor torque leaves its limits.")
+      .def_property_readonly("motor_torque_bounded", [](const PyResult& r) { return r.result.motor_torque_bounded; },
+                             "True: limits bound G + tau + U; False: tau + U.")
+      .def_property_readonly("iterations", [](const PyResult& r) { return r.result.iterations; },
+                             "(optimal) active-set iterations, all stages.")
+      .def("__repr__", [](const PyResult& r) {
+        std::ostringstream out;
+        out << "<ftforce.Result " << to_string(r.result.strategy) << " " << to_string(r.result.status);
+        if (r.answered()) out << ", final_jump_norm=" << r.result.final_jump_norm;
+        out << ">";
+        return out.str();
+      });
+
+  // ---- Solver
+  py::class_<Solver>(m, "Solver",
+                     "Fault compensation for one robot and one force task (C++ ftforce::Solver). Holds a copy of the "
+                     "chain. Joints are 0-based chain indices; forces in N, moments and torques in N m.")
+      .def(py::init(&make_solver), py::arg("chain"),
+           py::arg("components") = std::vector<std::string>{"fx", "fy", "fz"},
+           py::arg("joints") = py::make_tuple(0, 1, 2), py::arg("frame") = "tool",
+           py::arg("torque_limits") = py::none(), py::arg("gravity") = true, py::arg("prefer") = "robot",
+           py::arg("weights") = py::none(), py::kw_only(), py::arg("rank_tolerance") = 1e-10,
+           py::arg("jump_tolerance") = 1e-9, py::arg("max_iterations") = 0, py::arg("fast_paths") = true,
+           "components: task wrench components in the order fx fy fz mx my mz (a subsequence). joints: 0-based "
+           "chain joints that produce the force, increasing (None: all). frame: 'tool' or 'base'. torque_limits: "
+           "None (the model's), 'none' (no limits) or (min, max), each a number or shape (nt,). gravity: bound "
+           "the motor torque G + tau + U (needs inertials) instead of tau + U. prefer: 'robot' or 'human' "
+           "(optimal's tie-break). weights: only None (the C++ optimum is lexicographic). ValueError names "
+           "a bad argument.")
+      .def_property_readonly("chain", &Solver::chain, "A copy of the Solver's chain.")
+      .def_property_readonly("components", [](const Solver& s) { return component_names(s.task()); },
+                             "Task components, list of m str.")
+      .def_property_readonly("joints", [](const Solver& s) { return s.task().joints; },
+                             "Task joints, 0-based chain indices (nt).")
+      .def_property_readonly("frame", [](const Solver& s) { return std::string(to_string(s.task().frame)); },
+                             "'tool' or 'base'.")
+      .def_property_readonly("task_size", &Solver::task_size, "m, the number of task components.")
+      .def_property_readonly("task_joint_count", &Solver::task_joint_count, "nt, the number of task joints.")
+      .def_property_readonly("torque_min", [](const Solver& s) { return to_numpy(s.torque_min()); },
+                             "Torque lower bounds in force, shape (nt,) (-inf: none).")
+      .def_property_readonly("torque_max", [](const Solver& s) { return to_numpy(s.torque_max()); },
+                             "Torque upper bounds in force, shape (nt,) (inf: none).")
+      .def_property_readonly("motor_torque_bounded", &Solver::motor_torque_bounded,
+                             "True when the limits bound G + tau + U.")
+      .def_property_readonly("has_state", &Solver::has_state, "True after a solve whose state was valid.")
+      .def_property_readonly("task_force", [](const Solver& s) { return s.has_state() ? py::object(to_numpy(s.task_force())) : py::none(); },
+                             "F = P tau + hF of the last valid state, shape (m,) (None before).")
+      .def_property_readonly("task_pinv", [](const Solver& s) {
+            return s.has_state() ? py::object(matrix_numpy(s.task_pinv())) : py::none(); },
+                             "P = pinv(J_task^T) of the last valid state, shape (m, nt) (None before).")
+      .def_property_readonly("rank", [](const Solver& s) { return s.has_state() ? s.rank() : -1; },
+                             "Rank of P in the last valid state (-1 before).")
+      .def(
+          "solve",
+          [](Solver& s, py::handle q, py::handle manipulator_force, py::handle torque, py::handle human_force,
+             py::handle human_min, py::handle human_max, py::handle faults, const std::string& strategy) {
+            const Cooperation state = make_state(s, q, manipulator_force, torque, human_force, human_min, human_max);
+            const FaultSet fault = fault_set(joint_list(faults, "faults"));
+            const Strategy st = strategy_arg(strategy);
+            Result result;
+            s.solve(state, fault, st, result);
+            return wrap_result(s, state, result);
+          },
+          py::arg("q"), py::kw_only(), py::arg("manipulator_force") = py::none(), py::arg("torque") = py::none(),
+          py::arg("human_force") = py::none(), py::arg("human_min") = py::none(), py::arg("human_max") = py::none(),
+          py::arg("faults"), py::arg("strategy") = "optimal",
+          "Solve one fault from one state. q: shape (n,), rad / m. Exactly one of manipulator_force (m,) "
+          "(then torque = J_task^T manipulator_force) and torque (nt,). human_force (m,) (default 0), "
+          "human_min / human_max (m,): bounds on the human's total force (default -inf / inf). faults: a "
+          "0-based joint or a sequence of them, locked together. strategy: 'robot_first', 'human_first' or "
+          "'optimal'. Returns a Result; a status < 0 is reported in it, not raised.")
+      .def("solve_batch", &solve_batch, py::arg("q"), py::kw_only(), py::arg("manipulator_force") = py::none(),
+           py::arg("torque") = py::none(), py::arg("human_force") = py::none(), py::arg("human_min") = py::none(),
+           py::arg("human_max") = py::none(), py::arg("faults"), py::arg("strategy") = "optimal",
+           py::arg("threads") = py::none(),
+           "Solve N states at once in C++ threads with the GIL released (one Solver copy per thread; this "
+           "Solver is left as it was). q (N, n); manipulator_force (N, m) or torque (N, nt); human_force, "
+           "human_min, human_max (N, m) or (m,). Returns a dict of arrays with first axis N: status, "
+           "rank_after, iterations (int32), task_force, jump_at_fault, manipulator_force, human_force, "
+           "human_change, final_jump (N, m), torque, torque_change (N, nt), final_jump_norm (N,), and flags "
+           "human_saturated, human_active (N, m), torque_violation, torque_active (N, nt) (bool). Rows with "
+           "status < 0 are NaN / False. Row i equals solve() on row i.")
+      .def("__repr__", [](const Solver& s) {
+        return "<ftforce.Solver '" + s.chain().name() + "', " + std::to_string(s.task_size()) + " components, " +
+               std::to_string(s.task_joint_count()) + " joints>";
+      });
+
+  // ---- Scenario
+  py::class_<Scenario>(m, "Scenario",
+                       "A parsed, validated scenario file (C++ ftforce::Scenario), in library units: joints 0-based, "
+                       "angles in rad, forces in N, torques in N m.")
+      .def_property_readonly("source", [](const Scenario& s) { return s.source; }, "The file path.")
+      .def_property_readonly("robot", [](const Scenario& s) { return s.robot.name; }, "Robot name for output.")
+      .def_property_readonly("chain", [](const Scenario& s) { return s.chain; }, "The robot Chain.")
+      .def_property_readonly("components", [](const Scenario& s) { return component_names(s.task); },
+                             "Task components (m).")
+      .def_property_readonly("joints", [](const Scenario& s) { return s.task.joints; },
+                             "Task joints, 0-based chain indices (nt).")
+      .def_property_readonly("frame", [](const Scenario& s) { return std::string(to_string(s.task.frame)); },
+                             "'tool' or 'base'.")
+      .def_property_readonly("q", [](const Scenario& s) { return to_numpy(s.state.q); }, "Joint values (n,), rad / m.")
+      .def_property_readonly("manipulator_force", [](const Scenario& s) { return optional_vector(s.state.manipulator_force); },
+                             "The manipulator's force (m,), or None when the file gives torques.")
+      .def_property_readonly("torque", [](const Scenario& s) {
+            return s.state.torque.size() ? py::object(to_numpy(s.state.torque)) : py::none(); },
+                             "The task joints' torques (nt,), or None when the file gives a force.")
+      .def_property_readonly("human_force", [](const Scenario& s) { return to_numpy(s.state.human_force); }, "(m,)")
+      .def_property_readonly("human_min", [](const Scenario& s) { return to_numpy(s.state.human_min); }, "(m,), -inf: none")
+      .def_property_readonly("human_max", [](const Scenario& s) { return to_numpy(s.state.human_max); }, "(m,), inf: none")
+      .def_property_readonly("faults", [](const Scenario& s) {
+            std::vector<std::vector<int>> out;
+            for (const FaultSet& f : s.faults) out.push_back(f.joints());
+            return out; },
+                             "Fault sets in file order, each a list of 0-based chain joints.")
+      .def_property_readonly("strategies", [](const Scenario& s) {
+            std::vector<std::string> out;
+            for (Strategy st : s.strategies) out.emplace_back(to_string(st));
+            return out; },
+                             "Strategies in file order.")
+      .def_property_readonly("prefer", [](const Scenario& s) { return std::string(to_string(s.options.prefer)); })
+      .def_property_readonly("gravity", [](const Scenario& s) { return s.options.gravity; })
+      .def_property_readonly("warnings", [](const Scenario& s) { return s.warnings; }, "Non-fatal findings, one line each.")
+      .def("solver", [](const Scenario& s) { return Solver(s.chain, s.task, s.options); },
+           "A Solver with the scenario's robot, task and options (torque limits, gravity, prefer).")
+      .def("state", [](const Scenario& s) {
+            py::dict d;
+            d["q"] = to_numpy(s.state.q);
+            if (s.state.manipulator_force.size()) d["manipulator_force"] = to_numpy(s.state.manipulator_force);
+            else d["torque"] = to_numpy(s.state.torque);
+            d["human_force"] = to_numpy(s.state.human_force);
+            d["human_min"] = to_numpy(s.state.human_min);
+            d["human_max"] = to_numpy(s.state.human_max);
+            return d; },
+           "The state before the fault as keyword arguments of Solver.solve: solver.solve(**sc.state(), faults=..., strategy=...).")
+      .def("__repr__", [](const Scenario& s) { return "<ftforce.Scenario '" + s.source + "', robot '" + s.robot.name + "'>"; });
+
+  m.def("load_scenario", &load_scenario, py::arg("path"),
+        "Read and validate a scenario file (docs/scenario-format.md). ScenarioError (a ValueError) names "
+        "the file, line and key; FileNotFoundError for a missing file.");
+  m.def(
+      "solve_scenario",
+      [](const Scenario& s) {
+        const std::string text = report::to_json(report::run(s));
+        return py::module_::import("json").attr("loads")(text);
+      },
+      py::arg("scenario"),
+      "Run a scenario as `ftforce solve --format json` does and return that JSON document as a dict (1-based "
+      "joints, infinite limits as None). SolveError (a ValueError) when a status is < 0, with the CLI's message.");
+}
