@@ -71,7 +71,8 @@ def arm(chain, q, forces=None, ax=None, *, frame: str = "tool", scale: Optional[
     ``task_forces(solver, result)``). Forces are in N, expressed in ``frame``: ``"tool"`` (the
     tool axes at q, as the paper's tasks) or ``"base"``; they are rotated into the base frame
     to be drawn. ``scale`` is metres per newton (default: the longest arrow is 40 % of the
-    drawing's size). The axes have equal scales. Returns ``ax`` (a new 3-D axes when None).
+    drawing's size); each arrow is drawn thinner than the one before, so equal forces stay
+    visible. The axes have equal scales. Returns ``ax`` (a new 3-D axes when None).
     """
     import matplotlib.pyplot as plt
 
@@ -107,9 +108,10 @@ def arm(chain, q, forces=None, ax=None, *, frame: str = "tool", scale: Optional[
         longest = max(float(np.linalg.norm(v)) for v in base_arrows.values())
         s = scale if scale is not None else (0.4 * size / longest if longest > 0 else 1.0)
         origin = tool[:3, 3]
-        for colour, (name, v) in zip(_COLOURS * 4, base_arrows.items()):
+        for i, (colour, (name, v)) in enumerate(zip(_COLOURS * 4, base_arrows.items())):
             d = s * v
-            ax.quiver(*origin, *d, color=colour, linewidth=2, arrow_length_ratio=0.15,
+            # Each arrow thinner than the one before, so that equal forces stay visible.
+            ax.quiver(*origin, *d, color=colour, linewidth=max(5.0 - 1.5 * i, 1.0), arrow_length_ratio=0.15,
                       label=f"{name}: |F| = {np.linalg.norm(v):.1f} N")
             ends.append((origin + d)[None, :])
     allp = np.vstack(ends)
@@ -118,7 +120,7 @@ def arm(chain, q, forces=None, ax=None, *, frame: str = "tool", scale: Optional[
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1))
+    ax.set_box_aspect((1, 1, 1), zoom=0.85)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
