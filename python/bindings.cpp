@@ -261,9 +261,9 @@ Cooperation make_state(const Solver& solver, py::handle q, py::handle manipulato
   return c;
 }
 
-Solver make_solver(const Chain& chain, const std::vector<std::string>& components, py::handle joints,
-                   const std::string& frame, py::handle torque_limits, bool gravity, const std::string& prefer,
-                   py::handle weights, double rank_tolerance, double jump_tolerance, int max_iterations,
+Solver make_solver(const Chain& chain, const std::vector<std::string>& components, py::object joints,
+                   const std::string& frame, py::object torque_limits, bool gravity, const std::string& prefer,
+                   py::object weights, double rank_tolerance, double jump_tolerance, int max_iterations,
                    bool fast_paths) {
   if (!weights.is_none()) {
     value_error("weights: not supported by this version of the C++ Solver (the optimum is lexicographic); pass None");
@@ -354,9 +354,9 @@ struct BatchOutput {
   }
 };
 
-py::dict solve_batch(const Solver& solver, py::handle q, py::handle manipulator_force, py::handle torque,
-                     py::handle human_force, py::handle human_min, py::handle human_max, py::handle faults,
-                     const std::string& strategy_name, py::handle threads) {
+py::dict solve_batch(const Solver& solver, py::object q, py::object manipulator_force, py::object torque,
+                     py::object human_force, py::object human_min, py::object human_max, py::object faults,
+                     const std::string& strategy_name, py::object threads) {
   const py::ssize_t n = solver.chain().dof(), m = solver.task_size(), nt = solver.task_joint_count();
   Array qa = as_array(q, "q", "(N, " + std::to_string(n) + ")");
   if (qa.ndim() != 2 || qa.shape(1) != n) {
@@ -388,7 +388,12 @@ py::dict solve_batch(const Solver& solver, py::handle q, py::handle manipulator_
   if (threads.is_none()) {
     workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   } else {
-    workers = py::cast<int>(threads);
+    try {
+      if (py::isinstance<py::bool_>(threads) || py::isinstance<py::float_>(threads)) throw py::cast_error();
+      workers = py::cast<int>(threads);
+    } catch (py::cast_error&) {
+      value_error("threads: expected None or a number >= 1");
+    }
     if (workers < 1) value_error("threads: expected None or a number >= 1, got " + std::to_string(workers));
   }
   workers = static_cast<int>(std::clamp<py::ssize_t>(rows, 1, workers));
@@ -459,9 +464,15 @@ py::dict solve_batch(const Solver& solver, py::handle q, py::handle manipulator_
   {
     py::gil_scoped_release release;
     std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(workers - 1));
-    for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+    int started = 1;
+    try {
+      pool.reserve(static_cast<std::size_t>(workers - 1));
+      for (; started < workers; ++started) pool.emplace_back(work, started);
+    } catch (const std::exception&) {
+      // No more threads to be had: this thread solves the chunks that have none.
+    }
     work(0);
+    for (int w = started; w < workers; ++w) work(w);
     for (std::thread& t : pool) t.join();
   }
   py::dict result;
@@ -487,8 +498,8 @@ double number(py::handle object, const std::string& name) {
   value_error(name + ": expected a number");
 }
 
-Chain make_dh(py::handle rows, const std::string& convention, const std::string& name, py::handle base,
-              py::handle tool) {
+Chain make_dh(py::object rows, const std::string& convention, const std::string& name, py::object base,
+              py::object tool) {
   DhConvention conv = DhConvention::Standard;
   if (convention == "modified") {
     conv = DhConvention::Modified;
@@ -604,7 +615,7 @@ Chain load_urdf(const std::string& path, const std::optional<std::string>& base,
   return loaded->chain;
 }
 
-py::dict frames(const Chain& chain, py::handle q) {
+py::dict frames(const Chain& chain, py::object q) {
   const Eigen::VectorXd qv = q_arg(chain, q);
   Kinematics fk;
   forward_kinematics(chain, qv, fk);
@@ -716,32 +727,32 @@ PYBIND11_MODULE(_core, m) {
                              "World (base) frame to the frame before joint 0, shape (4, 4).")
       .def_property_readonly("tool", [](const Chain& c) { return transform_numpy(c.tool()); },
                              "Last link frame to the tool frame, shape (4, 4).")
-      .def("with_tool", [](const Chain& c, py::handle t) { return c.with_tool(transform_arg(t, "tool")); },
+      .def("with_tool", [](const Chain& c, py::object t) { return c.with_tool(transform_arg(t, "tool")); },
            py::arg("tool"), "A copy with another tool transform (4, 4): how a TCP is added.")
-      .def("with_base", [](const Chain& c, py::handle t) { return c.with_base(transform_arg(t, "base")); },
+      .def("with_base", [](const Chain& c, py::object t) { return c.with_base(transform_arg(t, "base")); },
            py::arg("base"), "A copy with another base transform (4, 4).")
       .def(
           "with_gravity",
-          [](const Chain& c, py::handle g) {
+          [](const Chain& c, py::object g) {
             Array a = vector_arg(g, "gravity", 3);
             return c.with_gravity(Eigen::Map<const Eigen::Vector3d>(a.data()));
           },
           py::arg("gravity"), "A copy with another gravity vector, shape (3,), base frame, m/s^2.")
       .def(
-          "forward_kinematics", [](const Chain& c, py::handle q) { return transform_numpy(tool_pose(c, q_arg(c, q))); },
+          "forward_kinematics", [](const Chain& c, py::object q) { return transform_numpy(tool_pose(c, q_arg(c, q))); },
           py::arg("q"),
           "Tool pose at q: q shape (n,) in rad (m for prismatic joints); returns the (4, 4) homogeneous "
           "transform of the tool frame in the base frame (translation in m).")
       .def(
           "jacobian",
-          [](const Chain& c, py::handle q, const std::string& frame) {
+          [](const Chain& c, py::object q, const std::string& frame) {
             return matrix_numpy(jacobian(c, q_arg(c, q), frame_arg(frame)));
           },
           py::arg("q"), py::arg("frame") = "tool",
           "Geometric Jacobian at q, shape (6, n): rows [vx vy vz wx wy wz] of the tool origin, expressed "
           "in frame 'tool' (Corke's jacobn) or 'base' (jacob0). tau = J.T @ F for a wrench F at the tool.")
       .def(
-          "gravity_torque", [](const Chain& c, py::handle q) { return to_numpy(gravity_torque(c, q_arg(c, q))); },
+          "gravity_torque", [](const Chain& c, py::object q) { return to_numpy(gravity_torque(c, q_arg(c, q))); },
           py::arg("q"),
           "Gravity torque G(q), shape (n,), N m (N for prismatic): what the motors give to hold the arm still. "
           "ValueError when the model has no link inertials.")
@@ -865,8 +876,8 @@ PYBIND11_MODULE(_core, m) {
                              "Rank of P in the last valid state (-1 before).")
       .def(
           "solve",
-          [](Solver& s, py::handle q, py::handle manipulator_force, py::handle torque, py::handle human_force,
-             py::handle human_min, py::handle human_max, py::handle faults, const std::string& strategy) {
+          [](Solver& s, py::object q, py::object manipulator_force, py::object torque, py::object human_force,
+             py::object human_min, py::object human_max, py::object faults, const std::string& strategy) {
             const Cooperation state = make_state(s, q, manipulator_force, torque, human_force, human_min, human_max);
             const FaultSet fault = fault_set(joint_list(faults, "faults"));
             const Strategy st = strategy_arg(strategy);

@@ -3,7 +3,10 @@ and a hypothesis profile that is bounded and writes nothing (no example database
 import json
 import os
 import subprocess
+import sys
 from pathlib import Path
+
+sys.dont_write_bytecode = True  # nothing written beside the tests (ctest also sets PYTHONDONTWRITEBYTECODE)
 
 import matplotlib
 

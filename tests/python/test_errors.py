@@ -148,6 +148,8 @@ def test_solve_batch_argument_errors(solver):
         solver.solve_batch(q, faults=1)
     with pytest.raises(ValueError, match="threads: expected None or a number >= 1"):
         solver.solve_batch(q, manipulator_force=np.zeros((4, 3)), faults=1, threads=0)
+    with pytest.raises(ValueError, match="threads: expected None or a number >= 1"):
+        solver.solve_batch(q, manipulator_force=np.zeros((4, 3)), faults=1, threads=1.5)
     with pytest.raises(ValueError, match="human_min: expected an array of numbers"):
         solver.solve_batch(q, manipulator_force=np.zeros((4, 3)), human_min=["a", "b", "c"], faults=1)
     with pytest.raises(ValueError, match="strategy"):

@@ -95,7 +95,7 @@ finite = st.floats(-60, 60, allow_nan=False)
 
 @given(q=st.lists(st.floats(-3, 3), min_size=6, max_size=6),
        mf=st.lists(finite, min_size=3, max_size=3),
-       hf=st.lists(st.floats(-10, 10), min_size=3, max_size=3),
+       hf=st.lists(st.floats(-30, 30), min_size=3, max_size=3),   # at times beyond the limit
        limit=st.lists(st.floats(10, 40), min_size=3, max_size=3),
        fault=st.integers(0, 2))
 def test_random_states_against_scenario_and_cli(tmp_path, q, mf, hf, limit, fault):
@@ -104,10 +104,12 @@ def test_random_states_against_scenario_and_cli(tmp_path, q, mf, hf, limit, faul
     solver = ftforce.Solver(ftforce.robot("puma560"))
     try:
         ref = ftforce.solve_scenario(path)
-    except ftforce.SolveError:
+    except ftforce.SolveError as error:
+        # No answer (the human beyond its limit before the fault): the Solver says so too.
+        assert "infeasible_before_fault" in str(error)
         r = solver.solve(q, manipulator_force=mf, human_force=hf, human_min=-np.array(limit),
                          human_max=limit, faults=fault, strategy="robot_first")
-        assert r.status < 0 and r.message
+        assert r.status == ftforce.Status.InfeasibleBeforeFault and r.message in str(error)
         return
     for strategy in STRATEGIES:
         r = solver.solve(q, manipulator_force=mf, human_force=hf, human_min=-np.array(limit),
@@ -206,9 +208,10 @@ def test_status_below_zero_is_reported_not_raised():
                      human_max=[20, 20, 20], faults=1)
     assert r.status == ftforce.Status.InvalidInput and r.status < 0 and r.status_name == "invalid_input"
     assert r.message and np.isnan(r.final_jump).all() and math.isnan(r.final_jump_norm)
-    # A locked joint outside the task.
-    r = solver.solve(q, manipulator_force=[45, 70, 5], faults=4)
-    assert r.status == ftforce.Status.InvalidInput and r.message
+    # A locked joint outside the task, outside the chain, negative.
+    for faults in (4, 9, -1, [0, 40]):
+        r = solver.solve(q, manipulator_force=[45, 70, 5], faults=faults)
+        assert r.status == ftforce.Status.InvalidInput and r.message, faults
     # A human force already beyond its limit: infeasible before the fault.
     r = solver.solve(q, manipulator_force=[45, 70, 5], human_force=[50, 0, 0], human_min=[-20] * 3,
                      human_max=[20] * 3, faults=1, strategy="optimal")
