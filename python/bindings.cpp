@@ -928,9 +928,12 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("torque", [](const Scenario& s) {
             return s.state.torque.size() ? py::object(to_numpy(s.state.torque)) : py::none(); },
                              "The task joints' torques (nt,), or None when the file gives a force.")
-      .def_property_readonly("human_force", [](const Scenario& s) { return to_numpy(s.state.human_force); }, "(m,)")
-      .def_property_readonly("human_min", [](const Scenario& s) { return to_numpy(s.state.human_min); }, "(m,), -inf: none")
-      .def_property_readonly("human_max", [](const Scenario& s) { return to_numpy(s.state.human_max); }, "(m,), inf: none")
+      .def_property_readonly("human_force", [](const Scenario& s) { return to_numpy(s.state.human_force); },
+                             "The human's force before the fault, shape (m,), N / N m.")
+      .def_property_readonly("human_min", [](const Scenario& s) { return to_numpy(s.state.human_min); },
+                             "Lower bound on the human's total force, shape (m,) (-inf: none).")
+      .def_property_readonly("human_max", [](const Scenario& s) { return to_numpy(s.state.human_max); },
+                             "Upper bound on the human's total force, shape (m,) (inf: none).")
       .def_property_readonly("faults", [](const Scenario& s) {
             std::vector<std::vector<int>> out;
             for (const FaultSet& f : s.faults) out.push_back(f.joints());
@@ -941,8 +944,10 @@ PYBIND11_MODULE(_core, m) {
             for (Strategy st : s.strategies) out.emplace_back(to_string(st));
             return out; },
                              "Strategies in file order.")
-      .def_property_readonly("prefer", [](const Scenario& s) { return std::string(to_string(s.options.prefer)); })
-      .def_property_readonly("gravity", [](const Scenario& s) { return s.options.gravity; })
+      .def_property_readonly("prefer", [](const Scenario& s) { return std::string(to_string(s.options.prefer)); },
+                             "Optimal's tie-break: 'robot' or 'human'.")
+      .def_property_readonly("gravity", [](const Scenario& s) { return s.options.gravity; },
+                             "True: torque limits bound the motor torque G + tau + U (when the model has inertials).")
       .def_property_readonly("warnings", [](const Scenario& s) { return s.warnings; }, "Non-fatal findings, one line each.")
       .def("solver", [](const Scenario& s) { return Solver(s.chain, s.task, s.options); },
            "A Solver with the scenario's robot, task and options (torque limits, gravity, prefer).")
