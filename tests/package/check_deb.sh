@@ -3,10 +3,18 @@
 # its file list has the CLI, the library, the headers, the CMake package and the robot files;
 # its Depends was computed (names the runtime libraries the CLI links); and the CLI,
 # extracted into a fresh temporary folder (nothing is installed on the machine), runs the
-# paper's tables and reads a bundled URDF by name, from a working folder with no source tree.
+# paper's tables and reads a bundled URDF by name, from a working folder with no source tree;
+# so does the packaged Python module.
 set -euo pipefail
 deb=${1:?usage: check_deb.sh ftforce_VERSION_ARCH.deb}
-fail() { echo "check_deb: FAIL: $*" >&2; exit 1; }
+fail() { # The Python module in the package finds the same robot files from its own folder.
+if grep -qE ' \./usr/lib/python3/dist-packages/ftforce/_core\..*so$' <<<"$contents"; then
+  PYTHONPATH="$root/pkg/usr/lib/python3/dist-packages" PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 -c \
+    'import ftforce; assert ftforce.load_urdf("ur-noetic_ur5e.urdf").dof == 6' \
+    || fail "the packaged Python module cannot load a bundled URDF"
+  grep -q python3-numpy <<<"$depends" || fail "Depends ($depends) lacks python3-numpy for the Python module"
+fi
+echo "check_deb: FAIL: $*" >&2; exit 1; }
 
 contents=$(dpkg-deb --contents "$deb")
 for path in ./usr/bin/ftforce ./usr/include/ftforce/ftforce.hpp ./usr/share/ftforce/robots/ur-noetic_ur5e.urdf \
@@ -32,4 +40,11 @@ cli="$root/pkg/usr/bin/ftforce"
   || fail "the packaged CLI does not read the bundled ur-noetic_ur5e.urdf"
 folder=$("$cli" robots --format json | grep '"urdf_folder"')
 grep -q "\"$root/pkg/usr/share/ftforce/robots\"" <<<"$folder" || fail "the packaged CLI reads robots from elsewhere: $folder"
+# The Python module in the package finds the same robot files from its own folder.
+if grep -qE ' \./usr/lib/python3/dist-packages/ftforce/_core\..*so$' <<<"$contents"; then
+  PYTHONPATH="$root/pkg/usr/lib/python3/dist-packages" PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 -c \
+    'import ftforce; assert ftforce.load_urdf("ur-noetic_ur5e.urdf").dof == 6' \
+    || fail "the packaged Python module cannot load a bundled URDF"
+  grep -q python3-numpy <<<"$depends" || fail "Depends ($depends) lacks python3-numpy for the Python module"
+fi
 echo "check_deb: $(basename "$deb"): contents, Depends ($depends) and the extracted CLI are right"
