@@ -926,6 +926,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("frame", [](const Scenario& s) { return std::string(to_string(s.task.frame)); },
                              "'tool' or 'base'.")
       .def_property_readonly("q", [](const Scenario& s) { return to_numpy(s.state.q); }, "Joint values (n,), rad / m.")
+      .def_property_readonly("angle_unit", [](const Scenario& s) { return std::string(to_string(s.angle_unit)); },
+                             "'deg' or 'rad': the unit the file wrote its angles in (and the sweep's q columns use).")
       .def_property_readonly("manipulator_force", [](const Scenario& s) { return optional_vector(s.state.manipulator_force); },
                              "The manipulator's force (m,), or None when the file gives torques.")
       .def_property_readonly("torque", [](const Scenario& s) {

@@ -10,7 +10,7 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-__all__ = ["arm", "task_forces"]
+__all__ = ["arm", "task_forces", "fault_map", "fault_ranking", "path_profile"]
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
 
@@ -126,4 +126,155 @@ def arm(chain, q, forces=None, ax=None, *, frame: str = "tool", scale: Optional[
     ax.set_zlabel("z [m]")
     ax.set_title(title if title is not None else f"{chain.name} (base frame)")
     ax.legend(loc="upper left", fontsize=8)
+    return ax
+
+
+# --- analysis plots: the fault table and sweeps (the CLI's `faults` and `sweep` outputs) -------
+
+# Jump norms are in N (weighted norms where the scenario gives task weights: docs/analysis.md).
+_JUMP_UNIT = "N"
+
+
+def _strategies_of(df) -> list:
+    """The strategies a sweep DataFrame has columns for, in column order."""
+    return [c[: -len("_worst_final_jump")] for c in df.columns if c.endswith("_worst_final_jump")]
+
+
+def _scenario_pose(scenario, x: str, y: str):
+    """The scenario's values of columns ``x`` and ``y`` (``q1``..``qn``), in its angle unit."""
+    q = np.asarray(scenario.q, dtype=float)
+    chain = scenario.chain
+    out = []
+    for name in (x, y):
+        if not (name.startswith("q") and name[1:].isdigit() and 1 <= int(name[1:]) <= len(q)):
+            raise ValueError(f"scenario: cannot mark the pose on column '{name}' (not q1..q{len(q)})")
+        j = int(name[1:]) - 1
+        revolute = chain.joint_types[j] == "revolute"
+        out.append(np.degrees(q[j]) if scenario.angle_unit == "deg" and revolute else q[j])
+    return tuple(out)
+
+
+def fault_map(df, x: str = "q2", y: str = "q3", value: str = "optimal_worst_final_jump", ax=None, *,
+              scenario=None, mark=None, title: Optional[str] = None):
+    """A heat map of a grid sweep: ``value`` over the ``x`` and ``y`` columns.
+
+    ``df`` is the DataFrame of a sweep over a 2-D grid (``ftforce.sweep(..., grid=...)`` or
+    ``pandas.read_csv`` of ``ftforce sweep --format csv``): one row per pose. ``x`` and ``y``
+    name two columns (``q1``..``qn``, in the scenario's angle unit), ``value`` the column
+    coloured (a jump norm in N, or a count such as ``optimal_recoverable``). Poses without an
+    answer (``status`` other than ``ok``) are left blank. The colour bar is labelled with the
+    value and its unit. The scenario's own pose is marked with a white cross: give
+    ``scenario`` (an ``ftforce.Scenario``) or ``mark=(x0, y0)``. Returns ``ax``.
+    """
+    import matplotlib.pyplot as plt
+
+    for column in (x, y, value):
+        if column not in df.columns:
+            raise ValueError(f"fault_map: no column '{column}' (columns: {', '.join(map(str, df.columns))})")
+    data = df[[x, y, value]].astype(float).copy()
+    if "status" in df.columns:
+        data.loc[df["status"] != "ok", value] = np.nan
+    grid = data.pivot_table(index=y, columns=x, values=value, aggfunc="first", dropna=False)
+    if grid.shape[0] < 1 or grid.shape[1] < 1:
+        raise ValueError("fault_map: the DataFrame has no rows")
+    if ax is None:
+        ax = plt.figure(figsize=(6.4, 4.8)).add_subplot()
+    xs, ys = grid.columns.to_numpy(dtype=float), grid.index.to_numpy(dtype=float)
+    mesh = ax.pcolormesh(xs, ys, np.ma.masked_invalid(grid.to_numpy(dtype=float)), shading="nearest",
+                         cmap="viridis")
+    unit = "" if value.endswith(("_recoverable", "_failed", "fault_sets")) else f" [{_JUMP_UNIT}]"
+    ax.figure.colorbar(mesh, ax=ax, label=value + unit)
+    if scenario is not None:
+        mark = _scenario_pose(scenario, x, y)
+    if mark is not None:
+        ax.plot([mark[0]], [mark[1]], marker="x", color="white", markersize=12, markeredgewidth=3,
+                linestyle="none", label="the scenario's pose")
+        ax.plot([mark[0]], [mark[1]], marker="x", color="black", markersize=12, markeredgewidth=1,
+                linestyle="none")
+        ax.legend(loc="upper right", fontsize=8)
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+    ax.set_title(title if title is not None else value)
+    return ax
+
+
+def fault_ranking(table, ax=None, *, title: Optional[str] = None):
+    """Bars per fault set, worst first: the jump at the fault and each strategy's final jump.
+
+    ``table`` is the fault table document (``ftforce.fault_table(...)``, or ``json.load`` of
+    ``ftforce faults --format json``): its ``faults`` are already sorted worst first. Each
+    group of bars is one fault set, labelled by its locked joints (1-based, as in files); bars
+    are norms in N. A strategy without an answer for a fault set (status below zero) gets no
+    bar and an ``x`` on the axis. Returns ``ax``.
+    """
+    import matplotlib.pyplot as plt
+
+    faults = table.get("faults") if isinstance(table, Mapping) else None
+    if not faults:
+        raise ValueError("fault_ranking: expected a fault table with a non-empty 'faults' list")
+    strategies = list(faults[0]["strategies"].keys())
+    labels = ["+".join(str(j) for j in f["locked"]) for f in faults]
+    series = {"jump at fault": [float(np.linalg.norm(f["jump_at_fault"])) if f.get("jump_at_fault_norm") is None
+                                else float(f["jump_at_fault_norm"]) for f in faults]}
+    failed = {}
+    for s in strategies:
+        values, misses = [], []
+        for i, f in enumerate(faults):
+            r = f["strategies"].get(s, {})
+            v = r.get("final_jump_norm")
+            if v is None:
+                values.append(np.nan)
+                misses.append(i)
+            else:
+                values.append(float(v))
+        series[f"{s} final jump"] = values
+        failed[s] = misses
+    if ax is None:
+        ax = plt.figure(figsize=(max(6.4, 0.6 * len(faults) * (len(series) + 1)), 4.8)).add_subplot()
+    width = 0.8 / len(series)
+    xs = np.arange(len(faults))
+    for k, (colour, (name, values)) in enumerate(zip(_COLOURS * 4, series.items())):
+        ax.bar(xs + (k - (len(series) - 1) / 2) * width, values, width, color=colour, label=name)
+        strategy = name[: -len(" final jump")] if name.endswith(" final jump") else None
+        for i in failed.get(strategy, []):
+            ax.plot([xs[i] + (k - (len(series) - 1) / 2) * width], [0], marker="x", color=colour, markersize=8)
+    ax.set_xticks(xs)
+    ax.set_xticklabels(labels)
+    ax.set_xlabel("locked joints (worst first)")
+    ax.set_ylabel(f"jump norm [{_JUMP_UNIT}]")
+    ax.set_title(title if title is not None else "fault sets ranked by their final jump")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def path_profile(df, ax=None, *, title: Optional[str] = None):
+    """The worst final jump of each strategy along a path sweep, against ``t`` or the pose index.
+
+    ``df`` is the DataFrame of ``ftforce.sweep(..., path=...)`` (or ``pandas.read_csv`` of
+    ``ftforce sweep --path ... --format csv``): one row per pose, with the optional ``t``
+    column of the path file. The worst jump at the fault is drawn dashed; poses without an
+    answer are gaps. Jumps in N. Returns ``ax``.
+    """
+    import matplotlib.pyplot as plt
+
+    strategies = _strategies_of(df)
+    if not strategies or "worst_jump_at_fault" not in df.columns:
+        raise ValueError("path_profile: expected a sweep DataFrame (columns worst_jump_at_fault, "
+                         "<strategy>_worst_final_jump)")
+    if len(df) == 0:
+        raise ValueError("path_profile: the DataFrame has no rows")
+    along = "t" if "t" in df.columns else "pose"
+    xs = df[along].to_numpy(dtype=float)
+    ok = (df["status"] == "ok").to_numpy() if "status" in df.columns else np.ones(len(df), bool)
+    if ax is None:
+        ax = plt.figure(figsize=(7.2, 4.0)).add_subplot()
+    jump = np.where(ok, df["worst_jump_at_fault"].to_numpy(dtype=float), np.nan)
+    ax.plot(xs, jump, "--", color="0.4", label="worst jump at fault")
+    for colour, s in zip(_COLOURS * 4, strategies):
+        ax.plot(xs, np.where(ok, df[f"{s}_worst_final_jump"].to_numpy(dtype=float), np.nan), "-",
+                color=colour, label=f"{s}: worst final jump")
+    ax.set_xlabel("t [s]" if along == "t" else "pose")
+    ax.set_ylabel(f"jump norm [{_JUMP_UNIT}]")
+    ax.set_title(title if title is not None else "fault tolerance along the path")
+    ax.legend(fontsize=8)
     return ax

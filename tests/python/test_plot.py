@@ -97,3 +97,94 @@ def _env():
     env["MPLBACKEND"] = "Agg"
     env["PYTHONPATH"] = os.pathsep.join(sys.path)
     return env
+
+
+# --- the analysis plots ------------------------------------------------------------------------
+# Their data are real answers of the C++ solver (a small grid around the paper's Case II pose,
+# every single fault of the arm joints, the three strategies), laid out in the columns of the
+# CLI's `sweep` and `faults` outputs; the tests check the drawings, not the numbers.
+
+STRATEGIES = ("robot_first", "human_first", "optimal")
+
+
+def case2_grid(n2=4, n3=3):
+    import pandas as pd
+
+    sc = ftforce.load_scenario(SCENARIOS / "paper_case2.yaml")
+    solver = sc.solver()
+    rows = []
+    for i, q2 in enumerate(np.linspace(40, 80, n2)):
+        for k, q3 in enumerate(np.linspace(-10, 30, n3)):
+            q = np.radians([25, q2, q3, 0, 0, 0])
+            row = {"pose": i * n3 + k, "q1": 25.0, "q2": q2, "q3": q3, "status": "ok"}
+            jumps = []
+            for s in STRATEGIES:
+                finals = []
+                for fault in (0, 1, 2):
+                    state = sc.state()
+                    state["q"] = q
+                    r = solver.solve(**state, faults=fault, strategy=s)
+                    finals.append(r.final_jump_norm)
+                    jumps.append(float(np.linalg.norm(r.jump_at_fault)))
+                row[f"{s}_worst_final_jump"] = max(finals)
+                row[f"{s}_recoverable"] = sum(f < 1e-9 for f in finals)
+            row["worst_jump_at_fault"] = max(jumps)
+            rows.append(row)
+    rows[1]["status"] = "infeasible_before_fault"  # a pose without an answer is a gap
+    return sc, pd.DataFrame(rows)
+
+
+def test_fault_map_marks_the_scenario_pose(tmp_path):
+    sc, df = case2_grid()
+    ax = ftforce.plot.fault_map(df, x="q2", y="q3", value="optimal_worst_final_jump", scenario=sc)
+    assert ax.get_xlabel() == "q2" and ax.get_ylabel() == "q3"
+    assert "N" in ax.figure.axes[-1].get_ylabel()  # the colour bar names the unit
+    marked = [line for line in ax.get_lines() if line.get_marker() == "x"]
+    assert marked and marked[0].get_xdata()[0] == pytest.approx(60.0) and marked[0].get_ydata()[0] == pytest.approx(10.0)
+    save(ax, tmp_path / "fault_map.png")
+
+
+def test_fault_map_on_given_axes_and_bad_columns(tmp_path):
+    _, df = case2_grid(3, 3)
+    fig, ax = plt.subplots()
+    assert ftforce.plot.fault_map(df, value="robot_first_worst_final_jump", ax=ax, mark=(60, 10)) is ax
+    save(ax, tmp_path / "fault_map_rf.png")
+    with pytest.raises(ValueError, match="no column 'q9'"):
+        ftforce.plot.fault_map(df, x="q9")
+
+
+def test_fault_ranking_bars_worst_first(tmp_path):
+    sc = ftforce.load_scenario(SCENARIOS / "paper_case2.yaml")
+    solver = sc.solver()
+    faults = []
+    for fault in (0, 1, 2):
+        entry = {"locked": [fault + 1], "strategies": {}}
+        for s in STRATEGIES:
+            r = solver.solve(**sc.state(), faults=fault, strategy=s)
+            entry["jump_at_fault"] = list(r.jump_at_fault)
+            entry["jump_at_fault_norm"] = float(np.linalg.norm(r.jump_at_fault))
+            entry["strategies"][s] = {"final_jump_norm": r.final_jump_norm, "status": str(r.status)}
+        faults.append(entry)
+    faults.sort(key=lambda f: -f["strategies"]["optimal"]["final_jump_norm"])
+    faults[-1]["strategies"]["human_first"]["final_jump_norm"] = None  # no answer: an x, no bar
+    ax = ftforce.plot.fault_ranking({"faults": faults})
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["+".join(map(str, f["locked"])) for f in faults]
+    assert len(ax.patches) == 4 * len(faults)
+    save(ax, tmp_path / "ranking.png")
+    with pytest.raises(ValueError, match="fault table"):
+        ftforce.plot.fault_ranking({"faults": []})
+
+
+def test_path_profile_against_t_and_pose(tmp_path):
+    _, df = case2_grid(4, 2)
+    ax = ftforce.plot.path_profile(df)
+    assert ax.get_xlabel() == "pose"
+    assert len(ax.get_lines()) == 1 + len(STRATEGIES)
+    save(ax, tmp_path / "profile_pose.png")
+    df.insert(1, "t", np.linspace(0.0, 1.4, len(df)))
+    ax = ftforce.plot.path_profile(df)
+    assert ax.get_xlabel() == "t [s]"
+    assert np.isnan(ax.get_lines()[1].get_ydata()[1])  # the pose without an answer is a gap
+    save(ax, tmp_path / "profile_t.png")
+    with pytest.raises(ValueError, match="sweep DataFrame"):
+        ftforce.plot.path_profile(df[["pose", "q1"]])
