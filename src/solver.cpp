@@ -294,6 +294,23 @@ Solver::Solver(Chain chain, const ForceTask& task, const SolverOptions& options)
   gram_k_inv_.setZero(k, k);
   svd_ = Eigen::JacobiSVD<TaskMatrix>(m_, nt_, Eigen::ComputeThinU | Eigen::ComputeThinV);
   svd_k_ = Eigen::JacobiSVD<TaskMatrix>(m_, nt_, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd_condition_ = Eigen::JacobiSVD<TaskMatrix>(m_, nt_, 0);
+}
+
+double Solver::condition_number() const noexcept {
+  [[maybe_unused]] const NoMallocScope no_malloc;
+  if (!has_state_ || rank_ <= 0) return std::numeric_limits<double>::quiet_NaN();
+  svd_condition_.compute(j_task_t_, 0);
+  const auto& sv = svd_condition_.singularValues();
+  return sv[0] / sv[rank_ - 1];
+}
+
+double Solver::reduced_condition_number() const noexcept {
+  [[maybe_unused]] const NoMallocScope no_malloc;
+  if (!reduced_valid_ || h_ == 0 || reduced_rank_ <= 0) return std::numeric_limits<double>::quiet_NaN();
+  svd_condition_.compute(pk_, 0);
+  const auto& sv = svd_condition_.singularValues();
+  return sv[0] / sv[reduced_rank_ - 1];
 }
 
 bool Solver::fast_task_pinv() noexcept {

@@ -154,6 +154,16 @@ class Solver {
   /// True when the last solve's pinv(Pk) came from a fast path (LU for a square Pk, else the
   /// normal equations), false when by SVD.
   [[nodiscard]] bool reduced_pinv_fast() const noexcept { return pk_fast_; }
+  /// Condition number of J_task at the last state: s_max / s_r, the largest over the
+  /// smallest singular value that the rank decision of P keeps (r = rank()); the same as
+  /// P's. NaN when rank() is 0 or there is no state. Large values (> 1e6) mean the pose is
+  /// near a singularity and P, the torques and the jumps are unreliable. Computed on each
+  /// call (an SVD of J_task, singular values only): noexcept, no heap.
+  [[nodiscard]] double condition_number() const noexcept;
+  /// Condition number of the reduced Pk of the last solve's fault set: s_max / s_r over the
+  /// singular values its rank decision keeps (r = Result::rank_after). NaN when no column
+  /// or no rank is left, or before any solve. noexcept, no heap.
+  [[nodiscard]] double reduced_condition_number() const noexcept;
   /// Bit i: task joint i's motor torque breaks its limit before the fault (optimal then
   /// answers InfeasibleBeforeFault).
   [[nodiscard]] std::uint32_t prefault_torque_violation() const noexcept { return prefault_torque_violation_; }
@@ -239,6 +249,7 @@ class Solver {
   std::array<bvls::Bound, bvls::kMaxVariables> route_active_{};
   bool route_start_valid_ = false;
   std::uint32_t prefault_torque_violation_ = 0;  // task joints whose G + tau breaks a limit
+  mutable Eigen::JacobiSVD<TaskMatrix> svd_condition_;  // condition numbers, on demand
 };
 
 }  // namespace ftforce
