@@ -57,6 +57,8 @@ add_library(ftforce
   src/urdf.cpp
   src/scenario.cpp
   src/report.cpp
+  src/input.cpp
+  src/number.cpp
 )
 add_library(ftforce::ftforce ALIAS ftforce)
 target_link_libraries(ftforce PRIVATE urdfdom::urdfdom_model)

@@ -15,8 +15,9 @@ namespace {
 
 void check_q(const Chain& chain, const Eigen::VectorXd& q) {
   if (q.size() != chain.dof()) {
-    throw std::invalid_argument("q has " + std::to_string(q.size()) + " values; robot '" +
-                                chain.name() + "' has " + std::to_string(chain.dof()) + " joints");
+    throw std::invalid_argument("q has " + std::to_string(q.size()) + (q.size() == 1 ? " value" : " values") +
+                                "; robot '" + chain.name() + "' has " + std::to_string(chain.dof()) +
+                                (chain.dof() == 1 ? " joint" : " joints"));
   }
   if (!q.allFinite()) throw std::invalid_argument("q has a value that is not finite");
 }

@@ -1,6 +1,7 @@
 // robots.cpp — data of the built-in robots. Every table cites its source; the values are
 // the published ones, unrounded (see ../shared/robots/DH.md for the sources in full).
 #include "ftforce/robots.hpp"
+#include "text.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -176,7 +177,7 @@ Chain by_name(const std::string& name) {
   if (name == "iiwa14") return iiwa14();
   std::string valid;
   for (const std::string& n : names()) valid += (valid.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown robot '" + name + "' (built-in robots: " + valid + ")");
+  throw std::invalid_argument("unknown robot " + detail::in_quotes(name) + " (built-in robots: " + valid + ")");
 }
 
 }  // namespace ftforce::robots

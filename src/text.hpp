@@ -3,6 +3,7 @@
 // names contain.
 #pragma once
 
+#include <cstddef>
 #include <cstdio>
 #include <string>
 
@@ -32,12 +33,29 @@ inline std::string printable(const std::string& text) {
   return out;
 }
 
-/// 'text', escaped. Built by append: GCC 12 warns (-Wrestrict, a false positive) on
-/// "'" + printable(...).
+/// Longest text echoed back whole: a longer one (a 5 MB robot name) is cut.
+inline constexpr std::size_t kEchoLimit = 80;
+
+/// `text` cut to kEchoLimit bytes (never inside a UTF-8 character) with "..." appended,
+/// or `text` itself when it is short enough.
+inline std::string shortened(const std::string& text) {
+  if (text.size() <= kEchoLimit) return text;
+  std::size_t cut = kEchoLimit;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "...";
+}
+
+/// 'text', escaped, cut to kEchoLimit bytes ("'abc...' (5242880 bytes)" when cut). Built by
+/// append: GCC 12 warns (-Wrestrict, a false positive) on "'" + printable(...).
 inline std::string in_quotes(const std::string& text) {
   std::string out = "'";
-  out += printable(text);
+  out += printable(shortened(text));
   out += '\'';
+  if (text.size() > kEchoLimit) {
+    out += " (";
+    out += std::to_string(text.size());
+    out += " bytes)";
+  }
   return out;
 }
 

@@ -1,5 +1,7 @@
 // urdf.cpp — a serial Chain from URDF through urdfdom (see urdf.hpp for the rules).
 #include "ftforce/urdf.hpp"
+
+#include "ftforce/input.hpp"
 #include "text.hpp"
 
 #include <console_bridge/console.h>
@@ -76,6 +78,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 std::string suggest_links(const ::urdf::ModelInterface& model, const std::string& name) {
   std::vector<std::pair<std::size_t, std::string>> scored;
   for (const auto& [link_name, link] : model.links_) {
+    if (name.size() > detail::kEchoLimit) break;  // no typo is that long (and it would take seconds)
     scored.emplace_back(edit_distance(name, link_name), link_name);
   }
   std::sort(scored.begin(), scored.end());
@@ -216,6 +219,16 @@ void check_tree(const ::urdf::ModelInterface& model, const std::string& source) 
 // urdfdom's own XML library first, give such joints a placeholder <limit effort="0"
 // velocity="0"/> and remember their names, so their limits are read as absent.
 Parsed parse(const std::string& xml, const std::string& source) {
+  // TinyXML skips a DOCTYPE and does not expand entities; urdfdom then reports a missing
+  // <robot>. Say what is wrong instead.
+  for (const char* declaration : {"<!DOCTYPE", "<!ENTITY"}) {
+    if (const std::size_t at = xml.find(declaration); at != std::string::npos) {
+      const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+      fail_read(source, std::string("has a ") + (declaration[2] == 'D' ? "DOCTYPE" : "entity declaration") +
+                            " (line " + std::to_string(line) +
+                            "); DOCTYPE and entity declarations are not supported in URDF files");
+    }
+  }
   TiXmlDocument document;
   document.Parse(xml.c_str());
   if (document.Error()) {
@@ -696,12 +709,13 @@ LoadReport load_file(const std::string& path, const Options& options) {
   const std::filesystem::file_status status = std::filesystem::status(path, error);
   if (!std::filesystem::exists(status)) fail_read(path, "no such file");
   if (std::filesystem::is_directory(status)) fail_read(path, "is a directory, not a URDF file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_read(path, "cannot be opened for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) fail_read(path, "cannot be read");
-  return load_string(text.str(), options, path);
+  std::string text;
+  try {
+    text = read_input_file(path);
+  } catch (const std::exception& e) {  // InputError, or a bad FTFORCE_MAX_INPUT_BYTES
+    fail_read(path, e.what());
+  }
+  return load_string(text, options, path);
 }
 
 }  // namespace ftforce::urdf
