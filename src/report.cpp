@@ -20,6 +20,7 @@ bool bit(std::uint32_t mask, int i) { return ((mask >> i) & 1u) != 0; }
 // Short form for messages: 6 significant digits.
 std::string short_number(double value) {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  if (value == 0.0) value = 0.0;  // -0 reads as a sign error (a limit [0, 0] negated)
   std::ostringstream out;
   out << std::setprecision(6) << value;
   return out.str();
@@ -29,6 +30,7 @@ std::string short_number(double value) {
 std::string exact_number(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  if (value == 0.0) value = 0.0;  // no "-0"
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
@@ -56,7 +58,8 @@ std::string status_name(Status status) { return to_string(status); }
 
 // ---- JSON -----------------------------------------------------------------------------------
 
-Json finite_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+// -0 is written as 0: a negated zero limit or a zero change is not negative.
+Json finite_or_null(double value) { return std::isfinite(value) ? Json(value == 0.0 ? 0.0 : value) : Json(nullptr); }
 
 template <class Vector>
 Json numbers(const Vector& v) {
@@ -124,6 +127,8 @@ Json report_json(const Report& r) {
   out["torque_limit"] = {{"min", numbers(r.torque_min)}, {"max", numbers(r.torque_max)}};
   out["torque_bound"] = r.motor_torque_bounded ? "motor" : "task";
   out["rank"] = r.rank;
+  out["condition_number"] = finite_or_null(r.condition_number);
+  out["task_force_residual"] = numbers(r.task_force_residual);
   out["prefer"] = to_string(r.prefer);
   Json faults = Json::array();
   for (const FaultReport& f : r.faults) {
@@ -133,6 +138,7 @@ Json report_json(const Report& r) {
     fault["locked"] = locked;
     if (!f.results.empty()) {
       fault["rank"] = f.results.front().rank_after;
+      fault["condition_number"] = finite_or_null(f.condition_number);
       fault["jump_at_fault"] = numbers(f.results.front().jump_at_fault);
     }
     Json strategies = Json::object();
@@ -207,9 +213,61 @@ std::string locked_text(const FaultSet& faults) {
   return text + " locked";
 }
 
+std::string condition_text(double value) { return std::isnan(value) ? "none" : short_number(value); }
+
 // ---- CSV ---------------------------------------------------------------------------------------
 
 std::string csv_bool(bool value) { return value ? "true" : "false"; }
+
+// A field quoted when it holds a comma, a quote or a line break (RFC 4180).
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+// A finite number, or the empty field (no bound, does not apply).
+std::string csv_number_or_empty(double value) { return std::isfinite(value) ? exact_number(value) : std::string{}; }
+
+template <class Vector>
+void csv_comment(std::ostringstream& out, const std::string& name, const Vector& v) {
+  out << "# " << name;
+  for (Eigen::Index i = 0; i < v.size(); ++i) out << "," << csv_number_or_empty(v[i]);
+  out << "\n";
+}
+
+// The state before the fault and the warnings, as comment lines before the header, so that
+// a CSV file can be read alone (docs/scenario-format.md).
+void csv_preamble(std::ostringstream& out, const Report& r) {
+  out << "# ftforce solve: the state before the fault (comment lines), then a header and one row per fault and "
+         "strategy\n";
+  out << "# robot," << csv_field(r.robot) << "\n";
+  if (!r.source.empty()) out << "# source," << csv_field(r.source) << "\n";
+  out << "# frame," << to_string(r.task.frame) << "\n";
+  out << "# components";
+  for (Component c : r.task.components) out << "," << to_string(c);
+  out << "\n# joints";
+  for (int j : r.task.joints) out << "," << (j + 1);
+  out << "\n# joint_names";
+  for (const std::string& name : r.joint_names) out << "," << csv_field(name);
+  out << "\n";
+  csv_comment(out, "task_force", r.task_force);
+  csv_comment(out, "manipulator_force", r.manipulator_force);
+  csv_comment(out, "task_force_residual", r.task_force_residual);
+  csv_comment(out, "human_force", r.human_force);
+  csv_comment(out, "human_limit_min", r.human_min);
+  csv_comment(out, "human_limit_max", r.human_max);
+  csv_comment(out, "torque", r.torque);
+  if (r.motor_torque_bounded) csv_comment(out, "gravity_torque", r.gravity_torque);
+  csv_comment(out, "torque_limit_min", r.torque_min);
+  csv_comment(out, "torque_limit_max", r.torque_max);
+  out << "# torque_bound," << (r.motor_torque_bounded ? "motor" : "task") << "\n";
+  out << "# rank," << r.rank << "\n";
+  out << "# condition_number," << csv_number_or_empty(r.condition_number) << "\n";
+  out << "# prefer," << to_string(r.prefer) << "\n";
+  for (const std::string& w : r.warnings) out << "# warning," << csv_field(w) << "\n";
+}
 
 }  // namespace
 
@@ -232,8 +290,29 @@ Report make_report(const Solver& solver, const Cooperation& state, std::string r
   r.torque_max = solver.torque_max();
   r.motor_torque_bounded = solver.motor_torque_bounded();
   r.rank = solver.rank();
+  r.condition_number = solver.condition_number();
+  // What the arm makes of the given force is P J^T F_given = P tau; the rest is lost.
+  r.task_force_residual.setZero(static_cast<Eigen::Index>(r.task.components.size()));
+  if (state.manipulator_force.size() == r.task_force_residual.size()) {
+    r.task_force_residual = state.manipulator_force - r.manipulator_force;
+    r.force_unreachable = r.task_force_residual.norm() > kResidualTolerance * state.manipulator_force.norm();
+  }
   r.prefer = solver.options().prefer;
   return r;
+}
+
+std::string unreachable_force_problem(const Report& r) {
+  if (!r.force_unreachable) return {};
+  std::string residual, made;
+  for (Eigen::Index i = 0; i < r.task_force_residual.size(); ++i) {
+    residual += (i ? ", " : "") + short_number(r.task_force_residual[i]);
+    made += (i ? ", " : "") + short_number(r.manipulator_force[i]);
+  }
+  return "manipulator.force: the arm cannot make this force at this pose (J_task has rank " + std::to_string(r.rank) +
+         " for " + std::to_string(r.task_force_residual.size()) +
+         (r.task_force_residual.size() == 1 ? " component" : " components") +
+         "): the residual F - P J^T F = [" + residual + "] (norm " + short_number(r.task_force_residual.norm()) +
+         ") is lost; the manipulator force used is P J^T F = [" + made + "]";
 }
 
 std::string explain(const Solver& solver, const Cooperation& state, Status status, const FaultSet* fault,
@@ -288,6 +367,27 @@ std::string explain(const Solver& solver, const Cooperation& state, Status statu
   }
 }
 
+namespace {
+
+// The warnings the numbers give (not the file): an unreachable force, poses near a singularity.
+void add_diagnostic_warnings(Report& r) {
+  if (r.force_unreachable) r.warnings.push_back(unreachable_force_problem(r));
+  if (r.condition_number > kConditionWarning) {
+    r.warnings.push_back("the pose is near a singularity: J_task has condition number " +
+                         short_number(r.condition_number) + " (above " + short_number(kConditionWarning) +
+                         "); the torques, forces and jumps are unreliable");
+  }
+  for (const FaultReport& f : r.faults) {
+    if (f.condition_number > kConditionWarning) {
+      r.warnings.push_back("fault " + f.faults.to_string() + ": Pk has condition number " +
+                           short_number(f.condition_number) + " (above " + short_number(kConditionWarning) +
+                           "), near a singularity; the answers for this fault are unreliable");
+    }
+  }
+}
+
+}  // namespace
+
 Report run(const Scenario& scenario) {
   Solver solver(scenario.chain, scenario.task, scenario.options);
   const std::string prefix = scenario.source.empty() ? std::string{} : scenario.source + ": ";
@@ -309,8 +409,10 @@ Report run(const Scenario& scenario) {
       }
       f.results.push_back(result);
     }
+    f.condition_number = solver.reduced_condition_number();
     report.faults.push_back(std::move(f));
   }
+  add_diagnostic_warnings(report);
   return report;
 }
 
@@ -351,7 +453,7 @@ std::string to_table(const Report& r) {
   out << "robot     " << r.robot << "\n";
   if (!r.source.empty()) out << "scenario  " << r.source << "\n";
   out << "task      " << components << " in the " << to_string(r.task.frame) << " frame, produced by joints "
-      << joints << " (rank " << r.rank << ")\n";
+      << joints << " (rank " << r.rank << ", condition number " << condition_text(r.condition_number) << ")\n";
   out << "limits    torque limits bound " << (r.motor_torque_bounded ? "the motor torque G + tau + U" : "tau + U")
       << "; optimal prefers the " << to_string(r.prefer) << " to give way\n";
   out << "jumps     dF = F~ - F (after minus before)\n";
@@ -361,20 +463,28 @@ std::string to_table(const Report& r) {
   table.row("before the fault", component_headers(r));
   table.row("  task force F", cells(r.task_force));
   table.row("  manipulator force", cells(r.manipulator_force));
+  table.row("  residual (not made)", cells(r.task_force_residual));
   table.row("  human force", cells(r.human_force));
   table.row("  human limit min", cells(r.human_min));
   table.row("  human limit max", cells(r.human_max));
   out << "\n";
   table.row("", joint_headers(r));
   table.row("  torque tau", cells(r.torque));
-  if (r.motor_torque_bounded) table.row("  gravity torque G", cells(r.gravity_torque));
+  if (r.motor_torque_bounded) {
+    table.row("  gravity torque G", cells(r.gravity_torque));
+    // The quantity the limits bound.
+    table.row("  motor torque G + tau", cells(r.gravity_torque + r.torque));
+  }
   table.row("  torque limit min", cells(r.torque_min));
   table.row("  torque limit max", cells(r.torque_max));
 
   for (const FaultReport& f : r.faults) {
     out << "\n" << std::string(kLabelWidth + kColumnWidth * std::max(m, nt), '-') << "\n";
     out << "fault: " << locked_text(f.faults);
-    if (!f.results.empty()) out << " (rank " << f.results.front().rank_after << " after the fault)";
+    if (!f.results.empty()) {
+      out << " (rank " << f.results.front().rank_after << " after the fault, condition number "
+          << condition_text(f.condition_number) << ")";
+    }
     out << "\n";
     if (!f.results.empty()) {
       table.row("", component_headers(r));
@@ -385,6 +495,10 @@ std::string to_table(const Report& r) {
       table.row("", joint_headers(r));
       table.row("    torque tau + U", cells(res.torque, res.locked));
       table.row("    torque change U", cells(res.torque_change, res.locked));
+      // Where the limits bound G + tau + U, print that, beside the flags that judge it.
+      if (res.motor_torque_bounded) {
+        table.row("    motor G + tau + U", cells(r.gravity_torque + res.torque, res.locked));
+      }
       table.row("    torque violation", yes_no(res.torque_violation, nt));
       if (res.strategy == Strategy::Optimal) table.row("    torque at limit", yes_no(res.torque_active, nt, res.locked));
       table.row("", component_headers(r));
@@ -418,11 +532,13 @@ std::vector<std::string> csv_columns(const Report& r) {
   }
   columns.push_back("iterations");
   columns.push_back("torque_bound");
+  columns.push_back("condition_number");
   return columns;
 }
 
 std::string to_csv(const Report& r) {
   std::ostringstream out;
+  csv_preamble(out, r);
   const std::vector<std::string> columns = csv_columns(r);
   for (std::size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
   out << "\n";
@@ -450,6 +566,7 @@ std::string to_csv(const Report& r) {
       for (int i = 0; i < nt; ++i) row.push_back(optimal ? csv_bool(bit(res.torque_active, i)) : std::string{});
       row.push_back(optimal ? std::to_string(res.iterations) : std::string{});
       row.push_back(res.motor_torque_bounded ? "motor" : "task");
+      row.push_back(csv_number_or_empty(f.condition_number));
       for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << row[i];
       out << "\n";
     }

@@ -4,6 +4,8 @@
 // extra documents and settings without effect are errors or warnings.
 #include "ftforce/scenario.hpp"
 
+#include "ftforce/input.hpp"
+#include "ftforce/number.hpp"
 #include "ftforce/robots.hpp"
 #include "ftforce/urdf.hpp"
 #include "text.hpp"
@@ -44,7 +46,7 @@ std::string format_message(const std::string& source, int line, const std::strin
   std::string text = printable(source);
   if (line > 0) text += ":" + std::to_string(line);
   text += ": ";
-  if (!key.empty()) text += printable(key) + ": ";
+  if (!key.empty()) text += printable(detail::shortened(key)) + ": ";
   return text + printable(problem);
 }
 
@@ -58,6 +60,7 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
 std::string number_text(double value) {
   if (std::isnan(value)) return ".nan";
   if (std::isinf(value)) return value > 0 ? ".inf" : "-.inf";
+  if (value == 0.0) value = 0.0;  // no "-0"
   std::ostringstream out;
   out.precision(10);
   out << value;
@@ -86,6 +89,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 // The closest candidate when it is close enough to be a plausible typo, else empty.
 std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  // No typo of a key or a name is that long; the edit distance of a 5 MB word would take seconds.
+  if (word.size() > detail::kEchoLimit) return {};
   std::string best;
   std::size_t best_distance = std::numeric_limits<std::size_t>::max();
   for (const std::string& c : candidates) {
@@ -334,9 +339,15 @@ class Parser {
     if (is_string_scalar(item.node)) {
       fail(item, "expected a number, got the quoted string " + in_quotes(item.node.Scalar()));
     }
-    double value = 0.0;
-    if (!YAML::convert<double>::decode(item.node, value)) {
-      fail(item, "expected a number, got " + describe(item.node));
+    // The same reader as the command line's (ftforce/number.hpp).
+    const NumberText read = read_number(item.node.Scalar());
+    if (!read.ok) {
+      if (read.problem == "is not a number") fail(item, "expected a number, got " + describe(item.node));
+      fail(item, in_quotes(item.node.Scalar()) + " " + read.problem);
+    }
+    const double value = read.value;
+    if (std::isfinite(value) && std::abs(value) > largest_.magnitude) {
+      largest_ = {std::abs(value), item.path, item.line, detail::shortened(item.node.Scalar())};
     }
     if (std::isnan(value)) fail(item, "must be a number, got .nan");
     if (std::isinf(value)) {
@@ -421,6 +432,7 @@ class Parser {
   RobotSource robot_;
   std::optional<Chain> chain_;
   std::vector<std::string> warnings_;
+  mutable Scenario::Largest largest_;  // the number of largest magnitude read so far
 };
 
 // ---- the robot ---------------------------------------------------------------------------
@@ -831,7 +843,8 @@ Scenario Parser::parse(const std::string& yaml_text) {
   root.node = document;
   root.line = root.key_line = 0;
   const std::vector<std::string> top = {"robot",  "angle_unit", "q",          "task",   "manipulator",
-                                        "human",  "faults",     "strategies", "prefer", "gravity"};
+                                        "human",  "faults",     "strategies", "prefer", "gravity",
+                                        "on_unreachable"};
   if (count.documents == 0 || root.node.IsNull()) {
     fail(0, "", "the scenario is empty; it needs the keys robot, angle_unit, q, manipulator, human, faults");
   }
@@ -862,7 +875,10 @@ Scenario Parser::parse(const std::string& yaml_text) {
              .faults = {},
              .all_single_faults = false,
              .strategies = {},
-             .warnings = {}};
+             .warnings = {},
+             .unreachable_is_error = false,
+             .manipulator_force_line = 0,
+             .largest = {}};
   s.state.q = q;
   parse_manipulator(manipulator_item, s);
   parse_human(human_item, s);
@@ -898,6 +914,11 @@ Scenario Parser::parse(const std::string& yaml_text) {
   } else {
     s.options.gravity = chain.has_inertials();
   }
+  if (std::optional<Item> unreachable = find(root, "on_unreachable")) {
+    s.unreachable_is_error = word(*unreachable, "on_unreachable value", {"warn", "error"}) == "error";
+  }
+  if (std::optional<Item> force = find(manipulator_item, "force")) s.manipulator_force_line = force->line;
+  s.largest = largest_;
   s.warnings.insert(s.warnings.begin(), warnings_.begin(), warnings_.end());
   return s;
 }
@@ -919,20 +940,15 @@ Scenario load_scenario_string(const std::string& yaml, const std::string& source
 }
 
 Scenario load_scenario_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ScenarioError(path, 0, "", "cannot read the scenario: it is a directory");
+  std::string text;
+  try {
+    text = read_input_file(path);
+  } catch (const std::exception& e) {  // InputError, or a bad FTFORCE_MAX_INPUT_BYTES
+    const std::string problem = e.what();
+    throw ScenarioError(path, 0, "", "cannot read the scenario: " + (problem == "is a directory" ? "it is a directory" : problem));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw ScenarioError(path, 0, "", std::string("cannot read the scenario: ") + std::strerror(err));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ScenarioError(path, 0, "", "cannot read the scenario: read error");
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  return load_scenario_string(text.str(), path, parent.empty() ? std::string(".") : parent.string());
+  return load_scenario_string(text, path, parent.empty() ? std::string(".") : parent.string());
 }
 
 }  // namespace ftforce

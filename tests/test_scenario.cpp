@@ -199,7 +199,9 @@ TEST(ScenarioCli, CsvHasTheHeaderAndOneRowPerFaultAndStrategy) {
   ASSERT_EQ(run.status, 0) << run.err;
   std::istringstream lines(run.out);
   std::string header;
-  std::getline(lines, header);
+  // The state before the fault comes first, as "# " comment lines.
+  while (std::getline(lines, header) && header.rfind("# ", 0) == 0) {
+  }
   const report::Report r = report::run(s);
   std::string expected;
   for (const std::string& column : report::csv_columns(r)) expected += (expected.empty() ? "" : ",") + column;

@@ -9,6 +9,7 @@
 #include "ftforce/scenario.hpp"
 #include "ftforce/solver.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,7 +20,18 @@ namespace ftforce::report {
 struct FaultReport {
   FaultSet faults;
   std::vector<Result> results;
+  /// Condition number of Pk (Solver::reduced_condition_number); NaN: no rank left.
+  double condition_number = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// A task force residual |F_given - P J_task^T F_given| above this fraction of |F_given|
+/// means the arm cannot make the force the scenario gives (a warning; an error with
+/// `--strict` or `on_unreachable: error`).
+inline constexpr double kResidualTolerance = 1e-6;
+/// A condition number of J_task or Pk above this gives a warning: near a singularity, the
+/// numbers are unreliable (an input error of 1e-16 may become one of 1e-10 and more, and
+/// the torques grow with it).
+inline constexpr double kConditionWarning = 1e6;
 
 /// A run: the state before the fault (from the Solver) and the results of every fault set.
 struct Report {
@@ -38,6 +50,11 @@ struct Report {
   TaskJointVector torque_min, torque_max;  ///< limits in force (+-inf: none)
   bool motor_torque_bounded = false;    ///< limits bound G + tau + U (true) or tau + U
   int rank = 0;                         ///< rank of P
+  double condition_number = std::numeric_limits<double>::quiet_NaN();  ///< of J_task (Solver::condition_number)
+  /// F_given - P J_task^T F_given: the part of the given manipulator force the arm cannot
+  /// make at this pose (zero when the scenario gives torques).
+  TaskVector task_force_residual;
+  bool force_unreachable = false;       ///< |residual| > kResidualTolerance |F_given|
   Prefer prefer = Prefer::Robot;
   std::vector<FaultReport> faults;
   std::vector<std::string> warnings;
@@ -65,7 +82,13 @@ class SolveError : public std::runtime_error {
 [[nodiscard]] std::string explain(const Solver& solver, const Cooperation& state, Status status,
                                   const FaultSet* fault = nullptr, Strategy strategy = Strategy::RobotFirst);
 
+/// The one-line problem when `report.force_unreachable` ("manipulator.force: the arm cannot
+/// make ..."), else empty; the warning's text, and the error's with --strict.
+[[nodiscard]] std::string unreachable_force_problem(const Report& report);
+
 /// Runs a scenario: one Solver, set_state once, then solve for each fault set and strategy.
+/// Adds the warnings of an unreachable force and of condition numbers above
+/// kConditionWarning to the scenario's.
 /// Throws SolveError (prefixed with the source) when any Status is < 0, and
 /// std::invalid_argument when the Solver rejects the task or options.
 [[nodiscard]] Report run(const Scenario& scenario);

@@ -86,6 +86,19 @@ struct Scenario {
   /// Non-fatal findings, one line each: URDF loader warnings, q outside a joint's range,
   /// settings that have no effect (prefer without the optimal strategy).
   std::vector<std::string> warnings;
+  /// `on_unreachable: error`: a manipulator.force the arm cannot make is an error, not a
+  /// warning (as `ftforce solve --strict`).
+  bool unreachable_is_error = false;
+  /// The line of `manipulator.force` (0: not given), for that error.
+  int manipulator_force_line = 0;
+  /// The number of largest magnitude in the file, where it is: named when the state
+  /// overflows (values so large that the forces or torques are not finite).
+  struct Largest {
+    double magnitude = 0.0;
+    std::string key;  ///< key path, e.g. "manipulator.force[0]"
+    int line = 0;
+    std::string text; ///< as written
+  } largest;
 };
 
 /// Reads and validates a scenario file. Throws ScenarioError (also for an unreadable file).
