@@ -85,6 +85,8 @@ add_executable(ftforce_cli
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(ftforce_cli PRIVATE ${FTFORCE_WARNINGS})
+# `ftforce --version` prints the project version above.
+target_compile_definitions(ftforce_cli PRIVATE FTFORCE_VERSION="${PROJECT_VERSION}")
 
 # --- install and package config (find_package(ftforce)) ------------------------------------
 include(CMakePackageConfigHelpers)

@@ -191,7 +191,8 @@ TEST(Cli, RobotsListsEveryBuiltInRobot) {
 
   const CliRun table = run_cli({"robots"});
   ASSERT_EQ(table.status, 0) << table.err;
-  EXPECT_EQ(count_lines(table.out), 6) << table.out;  // header + 5 robots
+  // The first block: header + 5 robots; then each robot's joints.
+  EXPECT_EQ(count_lines(table.out.substr(0, table.out.find("\n\n") + 1)), 6) << table.out;
   for (const std::string& name : ftforce::robots::names()) EXPECT_NE(table.out.find(name), std::string::npos);
 }
 

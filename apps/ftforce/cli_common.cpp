@@ -1,11 +1,13 @@
 // apps/ftforce/cli_common.cpp — see cli_common.hpp.
 #include "cli_common.hpp"
 
+#include "ftforce/number.hpp"
 #include "ftforce/urdf.hpp"
 
 #include "ftforce/robots.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -68,6 +70,15 @@ Chain resolve_robot(const RobotSource& source) {
 // --- joint values ----------------------------------------------------------------------------------
 
 namespace {
+// A value the user gave, quoted and cut to 80 characters (a 5 MB argument is not echoed).
+std::string echo(const std::string& text) {
+  constexpr std::size_t kLimit = 80;
+  if (text.size() <= kLimit) return "'" + text + "'";
+  std::size_t cut = kLimit;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return "'" + text.substr(0, cut) + "...' (" + std::to_string(text.size()) + " characters)";
+}
+
 std::string trim(const std::string& text) {
   const auto first = text.find_first_not_of(" \t");
   if (first == std::string::npos) return {};
@@ -78,7 +89,8 @@ std::string trim(const std::string& text) {
 
 Eigen::VectorXd parse_joint_values(const std::string& text, const Chain& chain, bool degrees,
                                    const std::string& option) {
-  const std::string joints = "robot '" + chain.name() + "' has " + std::to_string(chain.dof()) + " joints";
+  const std::string joints = "robot " + echo(chain.name()) + " has " + std::to_string(chain.dof()) +
+                             (chain.dof() == 1 ? " joint" : " joints");
   if (trim(text).empty()) throw UsageError(option + " is empty; " + joints);
   std::vector<double> values;
   std::size_t start = 0;
@@ -87,21 +99,19 @@ Eigen::VectorXd parse_joint_values(const std::string& text, const Chain& chain, 
     const std::string token =
         trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     const std::string where = option + " value " + std::to_string(values.size() + 1);
-    if (token.empty()) throw UsageError(where + " is empty (in '" + text + "')");
-    // from_chars takes no leading '+'; accept it as users write it.
-    const char* begin = token.data() + (token[0] == '+' ? 1 : 0);
-    const char* end = token.data() + token.size();
-    double value = 0.0;
-    const auto [ptr, ec] = std::from_chars(begin, end, value);
-    if (ec == std::errc::result_out_of_range) throw UsageError(where + " '" + token + "' is out of range");
-    if (ec != std::errc() || ptr != end || begin == end) throw UsageError(where + " '" + token + "' is not a number");
-    if (!std::isfinite(value)) throw UsageError(where + " '" + token + "' is not a finite number");
+    if (token.empty()) throw UsageError(where + " is empty (in " + echo(text) + ")");
+    // The same reader as the scenario files' (ftforce/number.hpp).
+    const NumberText read = read_number(token);
+    if (!read.ok) throw UsageError(where + " " + echo(token) + " " + read.problem);
+    const double value = read.value;
+    if (!std::isfinite(value)) throw UsageError(where + " " + echo(token) + " is not a finite number");
     values.push_back(value);
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   if (static_cast<int>(values.size()) != chain.dof()) {
-    throw UsageError(option + " has " + std::to_string(values.size()) + " values; " + joints);
+    throw UsageError(option + " has " + std::to_string(values.size()) + (values.size() == 1 ? " value; " : " values; ") +
+                     joints);
   }
   Eigen::VectorXd q(chain.dof());
   for (int i = 0; i < chain.dof(); ++i) {
@@ -138,8 +148,18 @@ Frame parse_frame(const std::string& text) {
 }
 
 void add_output_option(CLI::App& sub, std::string& path) {
-  sub.add_option("--output", path, "Write the output to this file (atomically) instead of standard output")
-      ->type_name("PATH");
+  // An empty --output '' would otherwise mean standard output without saying so.
+  const CLI::Validator not_empty(
+      [](std::string& value) {
+        return value.empty() ? std::string("the path is empty (give a file name, or - for standard output)")
+                             : std::string();
+      },
+      "PATH");
+  sub.add_option("--output", path,
+                 "Write the output to this file instead of standard output (- for standard output); a regular "
+                 "file is replaced atomically, a device or FIFO written as it is")
+      ->type_name("PATH")
+      ->check(not_empty);
 }
 
 // --- output ------------------------------------------------------------------------------------------
@@ -150,20 +170,75 @@ namespace {
 }
 }  // namespace
 
+namespace {
+// Writes all of `text` to `fd`; false with errno set on the first failure.
+bool write_all(int fd, const std::string& text) {
+  const char* data = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t written = ::write(fd, data, left);
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += written;
+    left -= static_cast<std::size_t>(written);
+  }
+  return true;
+}
+
+// A device, a FIFO or a socket: written as it is, never replaced by a regular file.
+void write_directly(const std::string& path, const std::string& text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) fail_write(path, "cannot open", errno);
+  if (!write_all(fd, text)) {
+    const int error = errno;
+    ::close(fd);
+    fail_write(path, "write failed", error);
+  }
+  if (::close(fd) != 0) fail_write(path, "close failed", errno);
+}
+
+// Where a symlink chain ends (the link's target, which need not exist yet): the file to
+// replace, so that the link stays a link. Relative targets are relative to the link's folder.
+std::filesystem::path final_target(const std::string& path) {
+  std::filesystem::path current(path);
+  for (int hop = 0; hop < 40; ++hop) {
+    struct stat info {};
+    if (::lstat(current.c_str(), &info) != 0 || !S_ISLNK(info.st_mode)) return current;
+    std::error_code ec;
+    const std::filesystem::path next = std::filesystem::read_symlink(current, ec);
+    if (ec) fail_write(path, "cannot read the symbolic link", ec.value());
+    current = next.is_absolute() ? next : current.parent_path() / next;
+  }
+  fail_write(path, "cannot follow the symbolic link", ELOOP);
+}
+}  // namespace
+
 void write_output(const std::string& path, const std::string& text) {
-  if (path.empty()) {
+  if (path.empty() || path == "-") {
     std::cout << text << std::flush;
     if (!std::cout) throw std::runtime_error("cannot write to standard output");
     return;
   }
-  const std::filesystem::path target(path);
-  std::error_code ec;
-  if (!target.has_filename() || std::filesystem::is_directory(target, ec)) {
+  // What the path names, following symbolic links: anything but a regular file (or a new
+  // name) is written in place; the temporary-and-rename dance would replace a device.
+  struct stat info {};
+  const bool exists = ::stat(path.c_str(), &info) == 0;
+  if (exists && S_ISDIR(info.st_mode)) {
+    throw std::runtime_error("cannot write '" + path + "': it is a directory, not a file name");
+  }
+  if (exists && !S_ISREG(info.st_mode)) {
+    write_directly(path, text);
+    return;
+  }
+  const std::filesystem::path target = final_target(path);
+  if (!target.has_filename()) {
     throw std::runtime_error("cannot write '" + path + "': it is a directory, not a file name");
   }
   const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
   // A name of our own in the same folder (rename is atomic only within one file system).
-  // O_EXCL makes it ours; mode 0666 lets the umask decide the final permissions.
+  // O_EXCL makes it ours; mode 0666 lets the umask decide the permissions of a new file.
   std::string temporary;
   int fd = -1;
   for (int attempt = 0; fd < 0; ++attempt) {
@@ -173,28 +248,25 @@ void write_output(const std::string& path, const std::string& text) {
     fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0 && (errno != EEXIST || attempt >= 100)) fail_write(path, "cannot create a temporary file", errno);
   }
-  const char* data = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t written = ::write(fd, data, left);
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      const int error = errno;
-      ::close(fd);
-      ::unlink(temporary.c_str());
-      fail_write(path, "write failed", error);
-    }
-    data += written;
-    left -= static_cast<std::size_t>(written);
+  const auto give_up = [&](const char* what, int error) {
+    ::close(fd);
+    ::unlink(temporary.c_str());
+    fail_write(path, what, error);
+  };
+  // An existing file keeps its permissions, and its owner and group where the process may
+  // set them (root, or the owner itself).
+  if (exists) {
+    if (::fchmod(fd, info.st_mode & 07777) != 0) give_up("cannot keep the file's mode", errno);
+    if (::fchown(fd, info.st_uid, info.st_gid) != 0 && errno != EPERM) give_up("cannot keep the file's owner", errno);
   }
-  const int synced = ::fsync(fd);
-  const int sync_error = errno;
-  if (::close(fd) != 0 || synced != 0) {
-    const int error = synced != 0 ? sync_error : errno;
+  if (!write_all(fd, text)) give_up("write failed", errno);
+  if (::fsync(fd) != 0) give_up("flush failed", errno);
+  if (::close(fd) != 0) {
+    const int error = errno;
     ::unlink(temporary.c_str());
     fail_write(path, "flush failed", error);
   }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+  if (::rename(temporary.c_str(), target.c_str()) != 0) {
     const int error = errno;
     ::unlink(temporary.c_str());
     fail_write(path, "rename failed", error);

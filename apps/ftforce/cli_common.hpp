@@ -87,13 +87,16 @@ void add_format_option(CLI::App& sub, std::string& format);
 void add_frame_option(CLI::App& sub, std::string& frame);
 /// "base" / "tool" -> Frame; UsageError otherwise.
 [[nodiscard]] Frame parse_frame(const std::string& text);
-/// Adds `--output PATH` to `sub` (empty: standard output).
+/// Adds `--output PATH` to `sub` (absent or "-": standard output; an empty PATH is an error).
 void add_output_option(CLI::App& sub, std::string& path);
 
-/// Writes `text` to standard output when `path` is empty; otherwise atomically to `path`:
-/// a temporary file in the same folder, flushed and synced, then renamed over `path`, so a
-/// reader never sees a partial file and a failure leaves any old file untouched.
-/// Throws std::runtime_error naming the path and the system error.
+/// Writes `text` to standard output when `path` is empty or "-". A regular file (new or
+/// existing, also at the end of a symbolic link, which stays a link) is written atomically:
+/// a temporary file in the same folder, flushed and synced, given the old file's mode (and
+/// owner, where permitted), then renamed over it, so a reader never sees a partial file and
+/// a failure leaves any old file untouched. A device, FIFO or socket is opened and written
+/// as it is, never replaced. Throws std::runtime_error naming the path and the system error
+/// (e.g. "No space left on device").
 void write_output(const std::string& path, const std::string& text);
 
 /// `value` with `digits` decimals, for tables ("-0.000000" printed as "0.000000").

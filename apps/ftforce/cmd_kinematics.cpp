@@ -53,7 +53,7 @@ KinematicsResult compute(const Chain& chain, const Eigen::VectorXd& q, Frame fra
 template <typename Vector>
 nlohmann::ordered_json json_vector(const Vector& v) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i] == 0.0 ? 0.0 : static_cast<double>(v[i]));  // no -0
   return out;
 }
 
@@ -95,7 +95,7 @@ std::string render_table(const Chain& chain, const KinematicsResult& r) {
   const std::string per_joint = prismatic ? " (prismatic joints: m, N)" : "";
 
   std::ostringstream out;
-  out << "robot: " << chain.name() << " (" << chain.dof() << " joints)\n";
+  out << "robot: " << chain.name() << " (" << chain.dof() << (chain.dof() == 1 ? " joint)\n" : " joints)\n");
   out << "frame: " << to_string(r.frame)
       << (r.frame == Frame::Tool ? " (Jacobian in the tool axes)" : " (Jacobian in the base axes)") << "\n\n";
 

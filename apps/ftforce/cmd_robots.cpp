@@ -1,4 +1,5 @@
-// apps/ftforce/cmd_robots.cpp — `ftforce robots [--format table|json]`: the built-in models.
+// apps/ftforce/cmd_robots.cpp — `ftforce robots [--format table|json]`: the built-in models,
+// then each one's joints (numbers, names, types, position and torque limits).
 #include "cli_common.hpp"
 
 #include "ftforce/robots.hpp"
@@ -43,6 +44,49 @@ std::string convention_of(const Chain& chain) {
   return "none";
 }
 
+// A limit for output: null (JSON) or "none" (table) where the model has no bound.
+nlohmann::ordered_json limit_json(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
+std::string limit_text(double value) {
+  if (!std::isfinite(value)) return "none";
+  std::ostringstream out;
+  out << std::setprecision(6) << value;
+  return out.str();
+}
+
+// Joint numbers (1-based), names, types and limits: the names scenario files may use.
+nlohmann::ordered_json joints_json(const Chain& chain) {
+  nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+  for (int i = 0; i < chain.dof(); ++i) {
+    const Joint& j = chain.joint(i);
+    joints.push_back({{"number", i + 1},
+                      {"name", j.name},
+                      {"type", j.type == JointType::Revolute ? "revolute" : "prismatic"},
+                      {"q_min", limit_json(j.q_min)},
+                      {"q_max", limit_json(j.q_max)},
+                      {"torque_min", limit_json(j.torque_min)},
+                      {"torque_max", limit_json(j.torque_max)}});
+  }
+  return joints;
+}
+
+std::string joints_table(const Chain& chain) {
+  std::ostringstream out;
+  out << "\njoints of " << chain.name() << " (q in rad for revolute, m for prismatic; torque in N m, N for prismatic)\n";
+  out << std::left << std::setw(4) << "#" << std::setw(22) << "name" << std::setw(11) << "type" << std::right
+      << std::setw(11) << "q_min" << std::setw(11) << "q_max" << std::setw(13) << "torque_min" << std::setw(13)
+      << "torque_max" << "\n";
+  for (int i = 0; i < chain.dof(); ++i) {
+    const Joint& j = chain.joint(i);
+    out << std::left << std::setw(4) << (i + 1) << std::setw(22) << j.name << std::setw(11)
+        << (j.type == JointType::Revolute ? "revolute" : "prismatic") << std::right << std::setw(11)
+        << limit_text(j.q_min) << std::setw(11) << limit_text(j.q_max) << std::setw(13) << limit_text(j.torque_min)
+        << std::setw(13) << limit_text(j.torque_max) << "\n";
+  }
+  return out.str();
+}
+
 std::string render_json() {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const std::string& name : robots::names()) {
@@ -52,7 +96,8 @@ std::string render_json() {
                     {"convention", convention_of(chain)},
                     {"has_inertials", chain.has_inertials()},
                     {"has_torque_limits", chain.has_torque_limits()},
-                    {"description", chain.description()}});
+                    {"description", chain.description()},
+                    {"joints", joints_json(chain)}});
   }
   nlohmann::ordered_json out;
   out["robots"] = list;
@@ -70,6 +115,7 @@ std::string render_table() {
         << convention_of(chain) << std::setw(11) << (chain.has_inertials() ? "yes" : "no") << std::setw(15)
         << (chain.has_torque_limits() ? "yes" : "no") << chain.description() << "\n";
   }
+  for (const std::string& name : robots::names()) out << joints_table(robots::by_name(name));
   return out.str();
 }
 

@@ -5,7 +5,8 @@
 // Errors (one line on stderr, nothing on stdout, no --output file, exit 2, via main's error
 // contract): a scenario that does not parse or validate ("file:line: key: problem"), and a
 // Solver Status < 0 ("file: infeasible_before_fault: the pre-fault torque of joint 2 ...").
-// A degraded answer (a force jump remains) is a valid answer: exit 0.
+// A degraded answer (a force jump remains) is a valid answer: exit 0. With --strict (or
+// on_unreachable: error in the file) a manipulator.force the arm cannot make is an error.
 #include "cli_common.hpp"
 
 #include "ftforce/report.hpp"
@@ -22,7 +23,22 @@ struct SolveOptions {
   std::string scenario;
   std::string format = "table";
   std::string output;
+  bool strict = false;
 };
+
+// Runs the scenario; a state that overflows (finite numbers whose products are not) is
+// blamed on the largest number in the file, with its key and line.
+report::Report run_naming_overflow(const Scenario& scenario) {
+  try {
+    return report::run(scenario);
+  } catch (const report::SolveError& e) {
+    if (e.status() != Status::InvalidInput || scenario.largest.key.empty()) throw;
+    throw ScenarioError(scenario.source, scenario.largest.line, scenario.largest.key,
+                        scenario.largest.text +
+                            " is so large that the forces or torques computed from it overflow a double (it is "
+                            "the largest number in the file; scale the problem down)");
+  }
+}
 
 std::string render(const report::Report& report, const std::string& format) {
   if (format == "json") return report::to_json(report);
@@ -44,9 +60,18 @@ void register_solve(CLI::App& app, CommandRunner& run) {
       ->type_name("table|json|csv")
       ->capture_default_str();
   add_output_option(*sub, options->output);
+  sub->add_flag("--strict", options->strict,
+                "A manipulator.force the arm cannot make at this pose is an error (exit 2), not a warning "
+                "(as on_unreachable: error in the file)");
   run.add(sub, [options] {
     const Scenario scenario = load_scenario_file(options->scenario);
-    const report::Report result = report::run(scenario);
+    const report::Report result = run_naming_overflow(scenario);
+    if ((options->strict || scenario.unreachable_is_error) && result.force_unreachable) {
+      const std::string problem = report::unreachable_force_problem(result);
+      throw ScenarioError(scenario.source, scenario.manipulator_force_line, "manipulator.force",
+                          problem.substr(problem.find(": ") + 2) +
+                              (options->strict ? " (--strict)" : " (on_unreachable: error)"));
+    }
     const std::string text = render(result, options->format);
     // Only once the whole answer exists: warnings (stderr), then the output.
     for (const std::string& warning : result.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";

@@ -16,7 +16,7 @@
 // Error contract (tests/test_cli.cpp checks it): a bad input of any kind — a CLI11 parse
 // error, a UsageError, any std::exception (the library's std::invalid_argument naming the
 // field) — prints exactly one line "ftforce: error: <what>" on stderr, nothing on stdout,
-// and exits 2. --help prints the help on stdout and exits 0. Anything that is not a
+// and exits 2. --help prints the help on stdout and exits 0, --version the version. Anything that is not a
 // std::exception exits 3 with "ftforce: internal error".
 #include "cli_common.hpp"
 
@@ -63,12 +63,13 @@ int main(int argc, char** argv) {
   try {
     CLI::App app{"ftforce: keep a cooperative force steady when a robot joint locks", "ftforce"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("ftforce ") + FTFORCE_VERSION, "Print the version and exit");
     CommandRunner run;
     register_all(app, run);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& error) {
-      if (error.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(error);  // --help
+      if (error.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(error);  // --help, --version
       return print_error(parse_error_message(app, error));
     }
     return run.run(app);
