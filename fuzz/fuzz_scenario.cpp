@@ -17,6 +17,7 @@
 //
 // Every finding of docs/testing.md is fixed and its input is a seed now;
 // FTFORCE_FUZZ_ONE_LINE=1 also checks that errors are one line (finding 5).
+#include "ftforce/input.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/solver.hpp"
@@ -44,6 +45,9 @@
 namespace {
 
 constexpr std::size_t kMaxInput = 64 * 1024;
+// The same cap as the file readers' (ftforce/input.hpp): an input the CLI would refuse to
+// read is not one the loaders need to survive.
+static_assert(kMaxInput <= ftforce::kDefaultMaxInputBytes);
 constexpr const char* kBaseDir = "/nonexistent-ftforce-fuzz-dir";
 constexpr const char* kSource = "fuzz.yaml";
 
@@ -319,7 +323,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size > kMaxInput) return 0;
+  if (size > kMaxInput || size > ftforce::max_input_bytes()) return 0;
   const std::string text(reinterpret_cast<const char*>(data), size);
   if (opens_absolute_path(text)) return 0;
   std::optional<ftforce::Scenario> parsed;

@@ -20,6 +20,7 @@
 // No finding of docs/testing.md is open for this target (3, 5, 7 and 8 are fixed, their
 // inputs are seeds; 6 is urdfdom's leak, suppressed below). FTFORCE_FUZZ_ONE_LINE=1 also
 // checks that errors are one line.
+#include "ftforce/input.hpp"
 #include "ftforce/kinematics.hpp"
 #include "ftforce/urdf.hpp"
 
@@ -41,6 +42,9 @@
 namespace {
 
 constexpr std::size_t kMaxInput = 64 * 1024;
+// The same cap as the file readers' (ftforce/input.hpp): an input the CLI would refuse to
+// read is not one the loaders need to survive.
+static_assert(kMaxInput <= ftforce::kDefaultMaxInputBytes);
 constexpr const char* kSource = "fuzz.urdf";
 constexpr double kMaxMagnitude = 1e60;
 
@@ -238,7 +242,7 @@ void load_and_check(const std::string& xml, const ftforce::urdf::Options& option
 extern "C" const char* __lsan_default_suppressions() { return "leak:liburdfdom_model.so\n"; }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size > kMaxInput) return 0;
+  if (size > kMaxInput || size > ftforce::max_input_bytes()) return 0;
   const std::string xml(reinterpret_cast<const char*>(data), size);
   // The defaults, then the last link written as tip, then the second one as base as well.
   load_and_check(xml, {});
