@@ -1,7 +1,11 @@
-// tests/test_bad_days.cpp — issue 13, "bad days": the bad and edge inputs a user tried that
+// tests/test_edge_inputs.cpp — issue 13, "bad days": the bad and edge inputs a user tried that
 // ftforce handled badly, each checked against an independent reference (the file system's
 // own view of a path, Eigen's JacobiSVD, the CMake project version, the library's model data).
 // Devices and FIFOs are made in a fresh temporary folder (mkdtemp), never the machine's /dev.
+// The file name sorts after test_bvls.cpp on purpose: that file instantiates Eigen's
+// allocation functions with the EIGEN_RUNTIME_NO_MALLOC guard, and the linker keeps the first
+// definition it sees; a file before it that allocates a dynamic Eigen matrix would win and
+// disarm BvlsRealTime.EigenRuntimeNoMallocGuard.
 #include "support/cli.hpp"
 
 #include "counting_heap.hpp"  // the counters only (the replacements live in test_bvls.cpp)
