@@ -59,6 +59,8 @@ add_library(ftforce
   src/bundled.cpp
   src/scenario.cpp
   src/report.cpp
+  src/input.cpp
+  src/number.cpp
 )
 add_library(ftforce::ftforce ALIAS ftforce)
 target_link_libraries(ftforce PRIVATE urdfdom::urdfdom_model)
@@ -85,6 +87,8 @@ add_executable(ftforce_cli
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(ftforce_cli PRIVATE ${FTFORCE_WARNINGS})
+# `ftforce --version` prints the project version above.
+target_compile_definitions(ftforce_cli PRIVATE FTFORCE_VERSION="${PROJECT_VERSION}")
 
 # --- the bundled robot files (robots/, bundled.hpp) ------------------------------------------
 # The build folder mirrors the install layout: build/share/ftforce/robots is a link to the

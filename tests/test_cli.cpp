@@ -191,7 +191,7 @@ TEST(Cli, RobotsListsEveryBuiltInRobot) {
 
   const CliRun table = run_cli({"robots"});
   ASSERT_EQ(table.status, 0) << table.err;
-  // header + 5 robots, then a blank line and the bundled URDF files (test_bundled.cpp)
+  // The first block: header + 5 robots; then each robot's joints, then the bundled URDF files.
   EXPECT_EQ(count_lines(table.out.substr(0, table.out.find("\n\n") + 1)), 6) << table.out;
   for (const std::string& name : ftforce::robots::names()) EXPECT_NE(table.out.find(name), std::string::npos);
 }

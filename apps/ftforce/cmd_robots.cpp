@@ -1,5 +1,6 @@
 // apps/ftforce/cmd_robots.cpp — `ftforce robots [--format table|json]`: the built-in models,
-// then the bundled URDF files (bundled.hpp) with the arm each holds, loaded to count its joints.
+// then each one's joints (numbers, names, types, position and torque limits), then the bundled
+// URDF files (bundled.hpp) with the arm each holds, loaded to count its joints.
 #include "cli_common.hpp"
 
 #include "ftforce/bundled.hpp"
@@ -46,6 +47,49 @@ std::string convention_of(const Chain& chain) {
   return "none";
 }
 
+// A limit for output: null (JSON) or "none" (table) where the model has no bound.
+nlohmann::ordered_json limit_json(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
+std::string limit_text(double value) {
+  if (!std::isfinite(value)) return "none";
+  std::ostringstream out;
+  out << std::setprecision(6) << value;
+  return out.str();
+}
+
+// Joint numbers (1-based), names, types and limits: the names scenario files may use.
+nlohmann::ordered_json joints_json(const Chain& chain) {
+  nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+  for (int i = 0; i < chain.dof(); ++i) {
+    const Joint& j = chain.joint(i);
+    joints.push_back({{"number", i + 1},
+                      {"name", j.name},
+                      {"type", j.type == JointType::Revolute ? "revolute" : "prismatic"},
+                      {"q_min", limit_json(j.q_min)},
+                      {"q_max", limit_json(j.q_max)},
+                      {"torque_min", limit_json(j.torque_min)},
+                      {"torque_max", limit_json(j.torque_max)}});
+  }
+  return joints;
+}
+
+std::string joints_table(const Chain& chain) {
+  std::ostringstream out;
+  out << "\njoints of " << chain.name() << " (q in rad for revolute, m for prismatic; torque in N m, N for prismatic)\n";
+  out << std::left << std::setw(4) << "#" << std::setw(22) << "name" << std::setw(11) << "type" << std::right
+      << std::setw(11) << "q_min" << std::setw(11) << "q_max" << std::setw(13) << "torque_min" << std::setw(13)
+      << "torque_max" << "\n";
+  for (int i = 0; i < chain.dof(); ++i) {
+    const Joint& j = chain.joint(i);
+    out << std::left << std::setw(4) << (i + 1) << std::setw(22) << j.name << std::setw(11)
+        << (j.type == JointType::Revolute ? "revolute" : "prismatic") << std::right << std::setw(11)
+        << limit_text(j.q_min) << std::setw(11) << limit_text(j.q_max) << std::setw(13) << limit_text(j.torque_min)
+        << std::setw(13) << limit_text(j.torque_max) << "\n";
+  }
+  return out.str();
+}
+
 // A bundled file as listed: its entry, the folder it was found in, and its joint count
 // (0 with `problem` set when it is missing or does not load).
 struct BundledListing {
@@ -78,7 +122,8 @@ std::string render_json() {
                     {"convention", convention_of(chain)},
                     {"has_inertials", chain.has_inertials()},
                     {"has_torque_limits", chain.has_torque_limits()},
-                    {"description", chain.description()}});
+                    {"description", chain.description()},
+                    {"joints", joints_json(chain)}});
   }
   const std::string dir = bundled::robots_dir();
   nlohmann::ordered_json files = nlohmann::ordered_json::array();
@@ -109,6 +154,7 @@ std::string render_table() {
         << convention_of(chain) << std::setw(11) << (chain.has_inertials() ? "yes" : "no") << std::setw(15)
         << (chain.has_torque_limits() ? "yes" : "no") << chain.description() << "\n";
   }
+  for (const std::string& name : robots::names()) out << joints_table(robots::by_name(name));
   const std::string dir = bundled::robots_dir();
   out << "\nbundled URDF files (--urdf FILE, or robot: {urdf: FILE} in a scenario), in "
       << (dir.empty() ? "no folder: none found (set FTFORCE_ROBOTS_DIR)" : dir) << "\n";
