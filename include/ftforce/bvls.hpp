@@ -16,7 +16,12 @@
 // feasible point supplied by the caller, optionally warm-started with a
 // working set.  The equality rows are always active and handled through an
 // orthonormal nullspace basis of E restricted to the free variables; each
-// subproblem is a rank-revealing minimum-norm least-squares solve.
+// subproblem is a rank-revealing minimum-norm least-squares solve.  Every
+// iteration factors afresh (column-pivoted Householder QR of E_F^T and of C_F Z),
+// on hand-written kernels over fixed-size arrays (detail::colpiv_qr & co.); Q is
+// applied as reflectors, never formed, except Z when that takes fewer sweeps.
+// The previous Eigen-decomposition path stays as the tests' reference
+// (detail::solve_impl<Tag, true>); see BENCHMARKS.md for what was measured.
 //
 // Real-time contract: solve() and solve_box() are noexcept, never throw and
 // never touch the heap.  All storage lives in fixed-maximum-size Eigen objects
@@ -198,6 +203,25 @@ struct Workspace {
   Eigen::ColPivHouseholderQR<EqTransposeMatrix> eq_qr;  ///< QR of eft (E_F^T P = Q R)
   Eigen::ColPivHouseholderQR<Matrix> ls_qr;             ///< QR of a   (a P = Q R)
   Eigen::HouseholderQR<SquareMatrix> mn_qr;             ///< QR of mt  (minimum-norm completion)
+  /// Fixed-size scratch of the library's kernels (detail::colpiv_qr & co.): column-major
+  /// arrays with leading dimension kMaxVariables (>= kMaxRows).  The Eigen members above
+  /// eft .. mn_qr serve only the reference instantiation (detail::solve_impl<Tag, true>),
+  /// except q, whose storage the kernels use for Z (nf x nz, leading dimension
+  /// kMaxVariables) when they form it.
+  struct Kernel {
+    double eq[kMaxVariables * kMaxEqualities]{};   ///< QR of E_F^T (nf x me), reflectors below R
+    double eq_tau[kMaxEqualities]{};
+    int eq_perm[kMaxEqualities]{};                 ///< column k of E_F^T P is row eq_perm[k] of E
+    double ls[kMaxVariables * kMaxVariables]{};    ///< QR of C_F Z (m x nz)
+    double ls_tau[kMaxVariables]{};
+    int ls_perm[kMaxVariables]{};
+    double mn[kMaxVariables * kMaxVariables]{};    ///< QR of [R11 R12]^T (nz x r)
+    double mn_tau[kMaxVariables]{};
+    double norm_upd[kMaxVariables]{};              ///< column norms, downdated
+    double norm_dir[kMaxVariables]{};              ///< column norms, last computed directly
+    double v[kMaxVariables]{};                     ///< vector scratch (length nf or m)
+    double rhs[kMaxVariables]{};                   ///< Q^T (-r), length m
+  } kernel;
   std::array<int, kMaxVariables> free_idx{};            ///< [0, nf) indices of the free variables
   std::array<Bound, kMaxVariables> state{};             ///< [0, n) working set
   std::array<bool, kMaxVariables> no_release{};         ///< [0, n) bounds not to release until x moves
@@ -246,10 +270,137 @@ inline Status mark_invalid(Result& res) noexcept {
   return res.status;
 }
 
+// ------------------------------------------------------ small kernels ----
+// Unblocked Householder QR on fixed-size column-major arrays (leading dimension kLd),
+// the same arithmetic as Eigen's ColPivHouseholderQR / HouseholderQR (LAPACK xGEQPF
+// pivoting with the LAWN 176 norm downdate), without the generic-size overhead.
+inline constexpr int kLd = kMaxVariables;
+static_assert(kMaxRows <= kLd && kMaxEqualities <= kLd, "kernel arrays use kMaxVariables rows");
+
+/// Reflector H = I - tau v v^T, v = [1; x[1..len)], with H x = [beta; 0]; x[1..len)
+/// becomes v's essential part.  Returns beta (Eigen's makeHouseholderInPlace).
+inline double make_householder(double* x, int len, double& tau) noexcept {
+  double tail = 0.0;
+  for (int i = 1; i < len; ++i) tail += x[i] * x[i];
+  const double c0 = x[0];
+  if (tail <= std::numeric_limits<double>::min()) {
+    tau = 0.0;
+    for (int i = 1; i < len; ++i) x[i] = 0.0;
+    return c0;
+  }
+  double beta = std::sqrt(c0 * c0 + tail);
+  if (c0 >= 0.0) beta = -beta;
+  const double den = c0 - beta;
+  for (int i = 1; i < len; ++i) x[i] /= den;
+  tau = (beta - c0) / beta;
+  return beta;
+}
+
+/// y[0..len) <- H y for the reflector with essential part ess[0..len-1).
+inline void apply_householder(const double* __restrict ess, int len, double tau, double* __restrict y) noexcept {
+  if (tau == 0.0) return;
+  double s = y[0];
+  for (int i = 1; i < len; ++i) s += ess[i - 1] * y[i];
+  s *= tau;
+  y[0] -= s;
+  for (int i = 1; i < len; ++i) y[i] -= s * ess[i - 1];
+}
+
+inline double column_norm(const double* c, int len) noexcept {
+  double s = 0.0;
+  for (int i = 0; i < len; ++i) s += c[i] * c[i];
+  return std::sqrt(s);
+}
+
+/// In-place column-pivoted QR a P = Q R of the rows x cols matrix a: R on and above the
+/// diagonal, reflector k below it (tau[k]); position k of a P holds column perm[k] of a.
+/// norms_ready: nu[0..cols) already holds the column norms of a.
+inline void colpiv_qr(double* a, int rows, int cols, double* tau, int* perm, double* nu, double* nd,
+                      bool norms_ready = false) noexcept {
+  const int size = std::min(rows, cols);
+  for (int j = 0; j < cols; ++j) {
+    if (!norms_ready) nu[j] = column_norm(a + j * kLd, rows);
+    nd[j] = nu[j];
+    perm[j] = j;
+  }
+  constexpr double downdate_threshold = 1.4901161193847656e-08;  // sqrt(eps), as Eigen
+  for (int k = 0; k < size; ++k) {
+    int big = k;
+    for (int j = k + 1; j < cols; ++j)
+      if (nu[j] > nu[big]) big = j;
+    if (big != k) {
+      double* ck = a + k * kLd;
+      double* cb = a + big * kLd;
+      for (int i = 0; i < rows; ++i) std::swap(ck[i], cb[i]);
+      std::swap(nu[k], nu[big]);
+      std::swap(nd[k], nd[big]);
+      std::swap(perm[k], perm[big]);
+    }
+    double* x = a + k * kLd + k;
+    const int len = rows - k;
+    x[0] = make_householder(x, len, tau[k]);
+    for (int j = k + 1; j < cols; ++j) {
+      double* cj = a + j * kLd;
+      apply_householder(x + 1, len, tau[k], cj + k);
+      if (nu[j] != 0.0) {
+        double t = std::abs(cj[k]) / nu[j];
+        t = (1.0 + t) * (1.0 - t);
+        t = t < 0.0 ? 0.0 : t;
+        const double ratio = nu[j] / nd[j];
+        if (t * ratio * ratio <= downdate_threshold) {
+          nd[j] = nu[j] = column_norm(cj + k + 1, rows - k - 1);
+        } else {
+          nu[j] *= std::sqrt(t);
+        }
+      }
+    }
+  }
+}
+
+/// In-place unpivoted Householder QR (Eigen's HouseholderQR, unblocked).
+inline void householder_qr(double* a, int rows, int cols, double* tau) noexcept {
+  const int size = std::min(rows, cols);
+  for (int k = 0; k < size; ++k) {
+    double* x = a + k * kLd + k;
+    const int len = rows - k;
+    x[0] = make_householder(x, len, tau[k]);
+    for (int j = k + 1; j < cols; ++j) apply_householder(x + 1, len, tau[k], a + j * kLd + k);
+  }
+}
+
+/// Number of leading diagonal entries of a factored kernel matrix above tol.
+inline int kernel_rank(const double* a, int size, double tol) noexcept {
+  int r = 0;
+  while (r < size && std::abs(a[r * kLd + r]) > tol) ++r;
+  return r;
+}
+
+/// z[0..r) <- R^{-1} z for the upper-triangular leading r x r block of a.
+inline void upper_solve(const double* a, int r, double* z) noexcept {
+  for (int i = r - 1; i >= 0; --i) {
+    double s = z[i];
+    for (int l = i + 1; l < r; ++l) s -= a[l * kLd + i] * z[l];
+    z[i] = s / a[i * kLd + i];
+  }
+}
+
+/// z[0..r) <- R^{-T} z for the upper-triangular leading r x r block of a.
+inline void upper_transpose_solve(const double* a, int r, double* z) noexcept {
+  for (int i = 0; i < r; ++i) {
+    double s = z[i];
+    const double* ci = a + i * kLd;
+    for (int l = 0; l < i; ++l) s -= ci[l] * z[l];
+    z[i] = s / ci[i];
+  }
+}
+
 /// The active-set solver.  Tag only distinguishes instantiations (the library
 /// uses one, tests compiled with EIGEN_RUNTIME_NO_MALLOC use their own), so
-/// nothing here is compiled unless instantiated.
-template <class Tag>
+/// nothing here is compiled unless instantiated.  Reference = true selects the
+/// previous factorisations (Eigen's ColPivHouseholderQR / HouseholderQR and a
+/// materialised Q) instead of the fixed-size kernels above: same method, same
+/// decisions, kept only as the tests' reference; the library never instantiates it.
+template <class Tag, bool Reference = false>
 class ActiveSetSolver {
  public:
   ActiveSetSolver(const Problem& pb, Workspace& ws) noexcept : pb_(pb), ws_(ws) {}
@@ -432,10 +583,17 @@ class ActiveSetSolver {
     for (Index j = 0; j < n_; ++j)
       if (pred(j)) ws_.free_idx[static_cast<std::size_t>(nf++)] = static_cast<int>(j);
     if (nf == 0) return 0;
-    ws_.eft.resize(nf, me_);
-    for (Index k = 0; k < nf; ++k) ws_.eft.row(k) = ws_.es.col(ws_.free_idx[static_cast<std::size_t>(k)]).transpose();
-    ws_.eq_qr.compute(ws_.eft);
-    return leading_rank(ws_.eq_qr.matrixQR(), kRankTol);
+    if constexpr (!Reference) {
+      auto& K = ws_.kernel;
+      load_eft(nf);
+      colpiv_qr(K.eq, static_cast<int>(nf), static_cast<int>(me_), K.eq_tau, K.eq_perm, K.norm_upd, K.norm_dir);
+      return kernel_rank(K.eq, static_cast<int>(std::min(nf, me_)), kRankTol);
+    } else {
+      ws_.eft.resize(nf, me_);
+      for (Index k = 0; k < nf; ++k) ws_.eft.row(k) = ws_.es.col(ws_.free_idx[static_cast<std::size_t>(k)]).transpose();
+      ws_.eq_qr.compute(ws_.eft);
+      return leading_rank(ws_.eq_qr.matrixQR(), kRankTol);
+    }
   }
 
   // The working set {E rows} U {held bounds} must be linearly independent, i.e.
@@ -483,17 +641,58 @@ class ActiveSetSolver {
     eq_rank_ = 0;
     factored_ = true;
     if (me_ == 0 || nf_ == 0) return;
-    ws_.eft.resize(nf_, me_);
-    for (Index k = 0; k < nf_; ++k) ws_.eft.row(k) = ws_.es.col(ws_.free_idx[static_cast<std::size_t>(k)]).transpose();
-    ws_.eq_qr.compute(ws_.eft);
-    eq_rank_ = leading_rank(ws_.eq_qr.matrixQR(), kRankTol);
-    ws_.q = ws_.eq_qr.householderQ();
+    if constexpr (!Reference) {
+      auto& K = ws_.kernel;
+      load_eft(nf_);
+      colpiv_qr(K.eq, static_cast<int>(nf_), static_cast<int>(me_), K.eq_tau, K.eq_perm, K.norm_upd, K.norm_dir);
+      eq_rank_ = kernel_rank(K.eq, static_cast<int>(std::min(nf_, me_)), kRankTol);
+    } else {
+      ws_.eft.resize(nf_, me_);
+      for (Index k = 0; k < nf_; ++k) ws_.eft.row(k) = ws_.es.col(ws_.free_idx[static_cast<std::size_t>(k)]).transpose();
+      ws_.eq_qr.compute(ws_.eft);
+      eq_rank_ = leading_rank(ws_.eq_qr.matrixQR(), kRankTol);
+      ws_.q = ws_.eq_qr.householderQ();
+    }
+  }
+
+  // Kernel path: E_F^T (nf x me, scaled rows) into kernel.eq.
+  void load_eft(Index nf) noexcept {
+    double* eq = ws_.kernel.eq;
+    for (Index i = 0; i < me_; ++i) {
+      double* col = eq + i * kLd;
+      for (Index k = 0; k < nf; ++k) col[k] = ws_.es(i, ws_.free_idx[static_cast<std::size_t>(k)]);
+    }
+  }
+
+  // v[0..nf) <- Q^T v (forward = true) or Q v, Q the orthogonal factor of E_F^T.
+  void apply_eq_q(double* v, bool transpose) const noexcept {
+    const auto& K = ws_.kernel;
+    const int nf = static_cast<int>(nf_);
+    const int size = static_cast<int>(std::min(nf_, me_));
+    if (transpose) {
+      for (int k = 0; k < size; ++k) apply_householder(K.eq + k * kLd + k + 1, nf - k, K.eq_tau[k], v + k);
+    } else {
+      for (int k = size - 1; k >= 0; --k) apply_householder(K.eq + k * kLd + k + 1, nf - k, K.eq_tau[k], v + k);
+    }
   }
 
   void compute_residual() noexcept {
     ws_.r.resize(m_);
-    if (m_ > 0) ws_.r.noalias() = pb_.C * ws_.x;
-    ws_.r -= pb_.d;
+    if constexpr (!Reference) {  // plain loops: Eigen's gemv set-up costs more at these sizes
+      const double* c = pb_.C.data();
+      const Index ld = pb_.C.rows();
+      double* r = ws_.r.data();
+      for (Index i = 0; i < m_; ++i) r[i] = -pb_.d[i];
+      for (Index j = 0; j < n_; ++j) {
+        const double xj = ws_.x[j];
+        if (xj == 0.0) continue;
+        const double* cj = c + j * ld;
+        for (Index i = 0; i < m_; ++i) r[i] += cj[i] * xj;
+      }
+    } else {
+      if (m_ > 0) ws_.r.noalias() = pb_.C * ws_.x;
+      ws_.r -= pb_.d;
+    }
   }
 
   // ------------------------------------------------------------ direction --
@@ -506,26 +705,102 @@ class ActiveSetSolver {
     if (nf_ == 0) return false;
     const Index nz = nf_ - eq_rank_;
     if (nz == 0) return false;
-
-    ws_.cf.resize(m_, nf_);
-    for (Index k = 0; k < nf_; ++k) ws_.cf.col(k) = pb_.C.col(ws_.free_idx[static_cast<std::size_t>(k)]);
-    if (me_ > 0) {
-      ws_.a.resize(m_, nz);
-      if (m_ > 0) ws_.a.noalias() = ws_.cf * ws_.q.rightCols(nz);
+    if constexpr (!Reference) {
+      auto& K = ws_.kernel;
+      const int nf = static_cast<int>(nf_), m = static_cast<int>(m_), er = static_cast<int>(eq_rank_);
+      const int nzi = static_cast<int>(nz);
+      for (int i = 0; i < m; ++i) K.rhs[i] = -ws_.r[i];
+      // C_F (m x nf) into ls; a row that is zero on the free set gives a zero row of a.
+      int nonzero_rows = 0;
+      for (int k = 0; k < nf; ++k) {
+        const double* cj = pb_.C.data() + ws_.free_idx[static_cast<std::size_t>(k)] * m;
+        double* lk = K.ls + k * kLd;
+        for (int i = 0; i < m; ++i) lk[i] = cj[i];
+      }
+      bool zero_row[kMaxRows];
+      for (int i = 0; i < m; ++i) {
+        bool z = true;
+        for (int k = 0; k < nf && z; ++k) z = K.ls[k * kLd + i] == 0.0;
+        zero_row[i] = z;
+        nonzero_rows += z ? 0 : 1;
+      }
+      // a = C_F Z (m x nz), Z = trailing nz columns of Q.  Either Z is formed (nz
+      // reflector sweeps, then a product) or each nonzero row of C_F is swept (one
+      // sweep per row), whichever is fewer sweeps.
+      double* zb = nullptr;
+      if (me_ > 0) {
+        if (nzi <= nonzero_rows) {
+          ws_.q.resize(kMaxVariables, kMaxVariables);  // within its fixed maximum: no allocation
+          zb = ws_.q.data();
+          for (int c = 0; c < nzi; ++c) {
+            double* zc = zb + c * kLd;
+            for (int k = 0; k < nf; ++k) zc[k] = 0.0;
+            zc[er + c] = 1.0;
+            apply_eq_q(zc, false);
+          }
+          double row[kMaxVariables];
+          for (int i = 0; i < m; ++i) {
+            if (zero_row[i]) {
+              for (int c = 0; c < nzi; ++c) K.ls[c * kLd + i] = 0.0;
+              continue;
+            }
+            for (int k = 0; k < nf; ++k) row[k] = K.ls[k * kLd + i];
+            for (int c = 0; c < nzi; ++c) {
+              const double* zc = zb + c * kLd;
+              double sum = 0.0;
+              for (int k = 0; k < nf; ++k) sum += row[k] * zc[k];
+              K.ls[c * kLd + i] = sum;
+            }
+          }
+        } else {
+          for (int i = 0; i < m; ++i) {
+            if (zero_row[i]) {
+              for (int c = 0; c < nzi; ++c) K.ls[c * kLd + i] = 0.0;
+              continue;
+            }
+            for (int k = 0; k < nf; ++k) K.v[k] = K.ls[k * kLd + i];
+            apply_eq_q(K.v, true);
+            for (int c = 0; c < nzi; ++c) K.ls[c * kLd + i] = K.v[er + c];
+          }
+        }
+      }
+      kernel_min_norm_least_squares(nzi);  // K.v[er..nf) = y
+      if (zb != nullptr) {
+        double y[kMaxVariables];
+        for (int c = 0; c < nzi; ++c) y[c] = K.v[er + c];
+        for (int k = 0; k < nf; ++k) K.v[k] = 0.0;
+        for (int c = 0; c < nzi; ++c) {
+          const double* zc = zb + c * kLd;
+          for (int k = 0; k < nf; ++k) K.v[k] += zc[k] * y[c];
+        }
+      } else if (me_ > 0) {
+        for (int k = 0; k < er; ++k) K.v[k] = 0.0;
+        apply_eq_q(K.v, false);
+      }
+      for (int k = 0; k < nf; ++k) ws_.p[ws_.free_idx[static_cast<std::size_t>(k)]] = K.v[k];
+      const double p_inf = ws_.p.template lpNorm<Eigen::Infinity>();
+      return p_inf > kStepTol * x_scale_of(ws_.x);
     } else {
-      ws_.a = ws_.cf;
+      ws_.cf.resize(m_, nf_);
+      for (Index k = 0; k < nf_; ++k) ws_.cf.col(k) = pb_.C.col(ws_.free_idx[static_cast<std::size_t>(k)]);
+      if (me_ > 0) {
+        ws_.a.resize(m_, nz);
+        if (m_ > 0) ws_.a.noalias() = ws_.cf * ws_.q.rightCols(nz);
+      } else {
+        ws_.a = ws_.cf;
+      }
+      ws_.rhs = -ws_.r;
+      min_norm_least_squares();  // ws_.y (nz)
+      ws_.vf.resize(nf_);
+      if (me_ > 0) {
+        ws_.vf.noalias() = ws_.q.rightCols(nz) * ws_.y;
+      } else {
+        ws_.vf = ws_.y;
+      }
+      for (Index k = 0; k < nf_; ++k) ws_.p[ws_.free_idx[static_cast<std::size_t>(k)]] = ws_.vf[k];
+      const double p_inf = ws_.p.template lpNorm<Eigen::Infinity>();
+      return p_inf > kStepTol * x_scale_of(ws_.x);
     }
-    ws_.rhs = -ws_.r;
-    min_norm_least_squares();  // ws_.y (nz)
-    ws_.vf.resize(nf_);
-    if (me_ > 0) {
-      ws_.vf.noalias() = ws_.q.rightCols(nz) * ws_.y;
-    } else {
-      ws_.vf = ws_.y;
-    }
-    for (Index k = 0; k < nf_; ++k) ws_.p[ws_.free_idx[static_cast<std::size_t>(k)]] = ws_.vf[k];
-    const double p_inf = ws_.p.template lpNorm<Eigen::Infinity>();
-    return p_inf > kStepTol * x_scale_of(ws_.x);
   }
 
   // ws_.y = minimum-norm minimiser of ||a y - rhs|| with rank decided by
@@ -559,6 +834,47 @@ class ActiveSetSolver {
       ws_.w.applyOnTheLeft(ws_.mn_qr.householderQ());
     }
     ws_.y = ws_.ls_qr.colsPermutation() * ws_.w;
+  }
+
+  // Kernel path of min_norm_least_squares on kernel.ls (m x k), right-hand side
+  // kernel.rhs; writes y into kernel.v[eq_rank_ .. eq_rank_ + k).  Same rank
+  // decision and minimum-norm completion as the reference.
+  void kernel_min_norm_least_squares(int k) noexcept {
+    auto& K = ws_.kernel;
+    double* y = K.v + eq_rank_;
+    for (int j = 0; j < k; ++j) y[j] = 0.0;
+    const int m = static_cast<int>(m_);
+    if (m == 0 || k == 0) return;
+    const double tol = kRankTol * c_norm_;
+    double a_max = 0.0;
+    for (int j = 0; j < k; ++j) {
+      K.norm_upd[j] = column_norm(K.ls + j * kLd, m);
+      a_max = std::max(a_max, K.norm_upd[j]);
+    }
+    if (!(a_max > tol)) return;
+
+    colpiv_qr(K.ls, m, k, K.ls_tau, K.ls_perm, K.norm_upd, K.norm_dir, true);
+    const int r = kernel_rank(K.ls, std::min(m, k), tol);
+    if (r == 0) return;
+    // rhs <- Q^T rhs; only its head(r) is used, which the reflectors >= r leave alone.
+    for (int j = 0; j < r; ++j) apply_householder(K.ls + j * kLd + j + 1, m - j, K.ls_tau[j], K.rhs + j);
+    double w[kMaxVariables];
+    for (int i = 0; i < r; ++i) w[i] = K.rhs[i];
+    if (r == k) {
+      upper_solve(K.ls, r, w);
+    } else {
+      // mt = [R11 R12]^T (k x r) = Q2 R2, so [R11 R12] = R2^T Q2^T; w = Q2 [R2^{-T} b; 0].
+      for (int i = 0; i < r; ++i) {
+        double* col = K.mn + i * kLd;
+        for (int c = 0; c < i; ++c) col[c] = 0.0;
+        for (int c = i; c < k; ++c) col[c] = K.ls[c * kLd + i];
+      }
+      householder_qr(K.mn, k, r, K.mn_tau);
+      upper_transpose_solve(K.mn, r, w);
+      for (int i = r; i < k; ++i) w[i] = 0.0;
+      for (int j = r - 1; j >= 0; --j) apply_householder(K.mn + j * kLd + j + 1, k - j, K.mn_tau[j], w + j);
+    }
+    for (int i = 0; i < k; ++i) y[K.ls_perm[i]] = w[i];
   }
 
   // Largest alpha in [0, 1] keeping the free variables in the box; block gets
@@ -611,13 +927,32 @@ class ActiveSetSolver {
   // E^T lambda because the working set is independent); mu = g - E^T lambda.
   void compute_multipliers() noexcept {
     ws_.g.resize(n_);
-    if (m_ > 0) {
+    if constexpr (!Reference) {
+      const double* c = pb_.C.data();
+      const Index ld = pb_.C.rows();
+      const double* r = ws_.r.data();
+      for (Index j = 0; j < n_; ++j) {
+        const double* cj = c + j * ld;
+        double s = 0.0;
+        for (Index i = 0; i < m_; ++i) s += cj[i] * r[i];
+        ws_.g[j] = s;
+      }
+    } else if (m_ > 0) {
       ws_.g.noalias() = pb_.C.transpose() * ws_.r;
     } else {
       ws_.g.setZero();
     }
     ws_.lam.setZero(me_);
-    if (me_ > 0 && nf_ > 0 && eq_rank_ > 0) {
+    if constexpr (!Reference) {
+      if (me_ > 0 && nf_ > 0 && eq_rank_ > 0) {
+        auto& K = ws_.kernel;
+        const int nf = static_cast<int>(nf_), er = static_cast<int>(eq_rank_);
+        for (int k = 0; k < nf; ++k) K.v[k] = ws_.g[ws_.free_idx[static_cast<std::size_t>(k)]];
+        apply_eq_q(K.v, true);
+        upper_solve(K.eq, er, K.v);
+        for (int i = 0; i < er; ++i) ws_.lam[K.eq_perm[i]] = K.v[i];
+      }
+    } else if (me_ > 0 && nf_ > 0 && eq_rank_ > 0) {
       ws_.vf.resize(nf_);
       for (Index k = 0; k < nf_; ++k) ws_.vf[k] = ws_.g[ws_.free_idx[static_cast<std::size_t>(k)]];
       ws_.w.resize(nf_);
@@ -703,14 +1038,14 @@ class ActiveSetSolver {
   double c_norm_ = 0.0, d_norm_ = 0.0;
 };
 
-template <class Tag>
+template <class Tag, bool Reference = false>
 Status solve_impl(const Problem& problem, const Vector& x0, const Bound* warm_active, Workspace& workspace,
                   Result& result, int max_iterations) noexcept {
-  ActiveSetSolver<Tag> solver(problem, workspace);
+  ActiveSetSolver<Tag, Reference> solver(problem, workspace);
   return solver.run(x0, warm_active, result, max_iterations);
 }
 
-template <class Tag>
+template <class Tag, bool Reference = false>
 Status solve_box_impl(const Problem& problem, const Bound* warm_active, Workspace& workspace, Result& result,
                       int max_iterations) noexcept {
   if (problem.E.rows() != 0 || problem.f.size() != 0) {
@@ -733,7 +1068,7 @@ Status solve_box_impl(const Problem& problem, const Bound* warm_active, Workspac
       workspace.x_start[j] = std::isfinite(v) ? v : 0.0;
     }
   }
-  return solve_impl<Tag>(problem, workspace.x_start, warm_active, workspace, result, max_iterations);
+  return solve_impl<Tag, Reference>(problem, workspace.x_start, warm_active, workspace, result, max_iterations);
 }
 
 }  // namespace detail
