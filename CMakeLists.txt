@@ -26,6 +26,7 @@ find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 if(FTFORCE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -57,6 +58,7 @@ add_library(ftforce
   src/urdf.cpp
   src/scenario.cpp
   src/report.cpp
+  src/analysis.cpp
 )
 add_library(ftforce::ftforce ALIAS ftforce)
 target_link_libraries(ftforce PRIVATE urdfdom::urdfdom_model)
@@ -65,6 +67,7 @@ target_include_directories(ftforce PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ftforce PUBLIC Eigen3::Eigen)
+target_link_libraries(ftforce PRIVATE Threads::Threads)
 target_compile_features(ftforce PUBLIC cxx_std_20)
 target_compile_options(ftforce PRIVATE ${FTFORCE_WARNINGS})
 if(FTFORCE_EIGEN_NO_MALLOC)
@@ -79,6 +82,9 @@ add_executable(ftforce_cli
   apps/ftforce/cmd_kinematics.cpp
   apps/ftforce/cmd_solve.cpp
   apps/ftforce/cmd_paper.cpp
+  apps/ftforce/cli_analysis.cpp
+  apps/ftforce/cmd_faults.cpp
+  apps/ftforce/cmd_sweep.cpp
 )
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce CLI11::CLI11 nlohmann_json::nlohmann_json)

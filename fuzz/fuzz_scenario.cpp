@@ -1,10 +1,10 @@
 // fuzz/fuzz_scenario.cpp — libFuzzer target: scenario text (YAML) through the parser, and
 // every scenario that parses through what `ftforce solve` does next: one Solver, set_state,
-// solve of every fault set by every strategy, report::run and the three renderings.
+// solve of every fault set by every strategy, analysis::run and the three renderings.
 //
 // A bug is: an exception other than the documented ones escaping (the parser throws only
-// ScenarioError; Solver construction and report::run also std::invalid_argument and
-// report::SolveError; the renderings nothing), a crash or sanitizer report, a hang, or a
+// ScenarioError; Solver construction and analysis::run also std::invalid_argument (a status < 0 is
+// reported, not thrown); the renderings nothing), a crash or sanitizer report, a hang, or a
 // broken invariant below (then a one-line "fuzz_scenario: invariant: ..." on stderr and
 // __builtin_trap()).
 //
@@ -17,6 +17,7 @@
 //
 // Every finding of docs/testing.md is fixed and its input is a seed now;
 // FTFORCE_FUZZ_ONE_LINE=1 also checks that errors are one line (finding 5).
+#include "ftforce/analysis.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/solver.hpp"
@@ -217,7 +218,7 @@ void run_solver(const ftforce::Scenario& s, bool bounded_magnitudes) {
   try {
     solver.emplace(s.chain, s.task, s.options);
   } catch (const std::invalid_argument&) {
-    return;  // documented (report::run passes it on)
+    return;  // documented (analysis::run passes it on)
   }
   const Status state = solver->set_state(s.state);
   // Above kMaxMagnitude, invalid_input is the documented answer to forces or torques that
@@ -274,13 +275,16 @@ void run_report(const ftforce::Scenario& s, bool bounded_magnitudes) {
   using namespace ftforce;
   report::Report r;
   try {
-    r = report::run(s);
-  } catch (const report::SolveError& e) {
-    FUZZ_CHECK(e.status() < Status::Ok);
-    if (bounded_magnitudes) FUZZ_CHECK(e.status() != Status::InvalidInput, e.what());
-    return;
+    r = analysis::run(s);
   } catch (const std::invalid_argument&) {
     return;
+  }
+  // A status < 0 is reported in the document (its message beside it), never thrown.
+  if (bounded_magnitudes) {
+    FUZZ_CHECK(r.status != Status::InvalidInput, r.message);
+    for (const report::FaultReport& f : r.faults) {
+      for (const Result& res : f.results) FUZZ_CHECK(res.status != Status::InvalidInput);
+    }
   }
   FUZZ_CHECK(r.faults.size() == s.faults.size());
   for (const report::FaultReport& f : r.faults) FUZZ_CHECK(f.results.size() == s.strategies.size());

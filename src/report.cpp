@@ -1,10 +1,11 @@
-// report.cpp — Results to JSON (nlohmann), fixed-width text and CSV, and the scenario run
-// that produces them (see report.hpp; the formats are documented in
-// docs/scenario-format.md).
+// report.cpp — Results to JSON (nlohmann), fixed-width text and CSV (see report.hpp; the
+// formats are documented in docs/scenario-format.md). The runs that produce them are in
+// analysis.cpp: report formats, it does not solve.
 #include "ftforce/report.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <iomanip>
@@ -23,15 +24,6 @@ std::string short_number(double value) {
   std::ostringstream out;
   out << std::setprecision(6) << value;
   return out.str();
-}
-
-// Shortest text that reads back as the same double (CSV).
-std::string exact_number(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
 }
 
 // Fixed 4 decimals for tables; a value that rounds to zero prints without a sign.
@@ -81,10 +73,16 @@ Json flags(std::uint32_t mask, int count) {
   return out;
 }
 
-Json strategy_json(const Report& report, const Result& r) {
+Json strategy_json(const Report& report, const Result& r, const std::string& message) {
   const int m = static_cast<int>(report.task.components.size());
   const int nt = static_cast<int>(report.task.joints.size());
   Json out;
+  if (r.status < Status::Ok) {
+    // No answer: its status and why, nothing else (docs/scenario-format.md).
+    out["status"] = status_name(r.status);
+    out["message"] = message;
+    return out;
+  }
   out["torque"] = joint_numbers(r.torque, r.locked);
   out["torque_change"] = joint_numbers(r.torque_change, r.locked);
   out["manipulator_force"] = numbers(r.manipulator_force);
@@ -100,6 +98,41 @@ Json strategy_json(const Report& report, const Result& r) {
     out["iterations"] = r.iterations;
     out["torque_bound"] = r.motor_torque_bounded ? "motor" : "task";
   }
+  return out;
+}
+
+Json weights_json(const Report& r) {
+  Json out = Json::array();
+  for (std::size_t i = 0; i < r.task.components.size(); ++i) {
+    out.push_back(i < r.task.weights.size() ? r.task.weights[i] : 1.0);
+  }
+  return out;
+}
+
+Json locked_json(const FaultSet& faults) {
+  Json locked = Json::array();
+  for (int j : faults.joints()) locked.push_back(j + 1);
+  return locked;
+}
+
+Json summary_json(const FaultSummary& s) {
+  Json out;
+  out["fault_sets"] = s.fault_sets;
+  out["worst_jump_at_fault"] = s.has_worst_jump ? Json{{"locked", locked_json(s.worst_jump_locked)},
+                                                       {"norm", finite_or_null(s.worst_jump_at_fault)}}
+                                                 : Json(nullptr);
+  Json strategies = Json::object();
+  for (const StrategySummary& k : s.strategies) {
+    Json entry;
+    entry["recoverable"] = k.recoverable;
+    entry["degraded"] = k.degraded;
+    entry["failed"] = k.failed;
+    entry["worst"] = k.has_worst ? Json{{"locked", locked_json(k.worst)},
+                                        {"final_jump_norm", finite_or_null(k.worst_final_jump)}}
+                                 : Json(nullptr);
+    strategies[to_string(k.strategy)] = entry;
+  }
+  out["strategies"] = strategies;
   return out;
 }
 
@@ -125,6 +158,16 @@ Json report_json(const Report& r) {
   out["torque_bound"] = r.motor_torque_bounded ? "motor" : "task";
   out["rank"] = r.rank;
   out["prefer"] = to_string(r.prefer);
+  out["weights"] = weights_json(r);
+  out["status"] = status_name(r.status);
+  if (r.status < Status::Ok) {
+    // The state before the fault has no answer: its numbers are null, and why is said.
+    out["message"] = r.message;
+    for (const char* key : {"task_force", "manipulator_force", "human_force", "torque", "gravity_torque"}) {
+      out[key] = nullptr;
+    }
+    out["rank"] = nullptr;
+  }
   Json faults = Json::array();
   for (const FaultReport& f : r.faults) {
     Json fault;
@@ -132,16 +175,24 @@ Json report_json(const Report& r) {
     for (int j : f.faults.joints()) locked.push_back(j + 1);
     fault["locked"] = locked;
     if (!f.results.empty()) {
-      fault["rank"] = f.results.front().rank_after;
-      fault["jump_at_fault"] = numbers(f.results.front().jump_at_fault);
+      const Result& first = f.results.front();
+      const bool answered = r.status >= Status::Ok && first.status != Status::InvalidInput &&
+                            first.status != Status::NoState;
+      fault["rank"] = answered ? Json(first.rank_after) : Json(nullptr);
+      fault["jump_at_fault"] = answered ? numbers(first.jump_at_fault) : Json(nullptr);
+      fault["jump_at_fault_norm"] = answered ? finite_or_null(first.jump_at_fault_norm) : Json(nullptr);
     }
     Json strategies = Json::object();
-    for (const Result& result : f.results) strategies[to_string(result.strategy)] = strategy_json(r, result);
+    for (std::size_t k = 0; k < f.results.size(); ++k) {
+      const std::string message = k < f.messages.size() ? f.messages[k] : std::string{};
+      strategies[to_string(f.results[k].strategy)] = strategy_json(r, f.results[k], message);
+    }
     fault["strategies"] = strategies;
     faults.push_back(fault);
   }
   out["faults"] = faults;
   out["warnings"] = r.warnings;
+  if (r.summary) out["summary"] = summary_json(*r.summary);
   return out;
 }
 
@@ -190,10 +241,29 @@ std::vector<std::string> yes_no(std::uint32_t mask, int count, std::uint32_t loc
   return out;
 }
 
+bool has_weights(const Report& r) {
+  for (double w : r.task.weights) {
+    if (w != 1.0) return true;
+  }
+  return false;
+}
+
+std::string weights_text(const Report& r) {
+  std::string text;
+  for (std::size_t i = 0; i < r.task.components.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += short_number(i < r.task.weights.size() ? r.task.weights[i] : 1.0);
+  }
+  return "W = diag(" + text + ")";
+}
+
+// The unit of a jump norm ||W dF||: a single unit when the task has one and no weights;
+// otherwise the weights, which decide what the norm means.
 std::string norm_unit(const Report& r) {
   bool force = false, moment = false;
   for (Component c : r.task.components) (static_cast<int>(c) < static_cast<int>(Component::Mx) ? force : moment) = true;
-  if (force && moment) return "(N and N m mixed)";
+  if (has_weights(r)) return "(weighted, " + weights_text(r) + ")";
+  if (force && moment) return "(unweighted: N and N m added, set task.weights)";
   return force ? "N" : "N m";
 }
 
@@ -221,19 +291,35 @@ Report make_report(const Solver& solver, const Cooperation& state, std::string r
     r.joint_types.push_back(solver.chain().joint(j).type);
     r.joint_names.push_back(solver.chain().joint(j).name);
   }
-  r.task_force = solver.task_force();
-  r.manipulator_force = solver.manipulator_force();
-  r.human_force = solver.human_force();
   r.human_min = state.human_min;
   r.human_max = state.human_max;
-  r.torque = solver.torque();
-  r.gravity_torque = solver.gravity_torque();
   r.torque_min = solver.torque_min();
   r.torque_max = solver.torque_max();
   r.motor_torque_bounded = solver.motor_torque_bounded();
-  r.rank = solver.rank();
   r.prefer = solver.options().prefer;
+  if (solver.has_state()) {
+    r.task_force = solver.task_force();
+    r.manipulator_force = solver.manipulator_force();
+    r.human_force = solver.human_force();
+    r.torque = solver.torque();
+    r.gravity_torque = solver.gravity_torque();
+    r.rank = solver.rank();
+  }
   return r;
+}
+
+std::string exact_number(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string locked_label(const FaultSet& faults) {
+  std::string text;
+  for (int j : faults.joints()) text += (text.empty() ? "" : "+") + std::to_string(j + 1);
+  return text;
 }
 
 std::string explain(const Solver& solver, const Cooperation& state, Status status, const FaultSet* fault,
@@ -288,32 +374,6 @@ std::string explain(const Solver& solver, const Cooperation& state, Status statu
   }
 }
 
-Report run(const Scenario& scenario) {
-  Solver solver(scenario.chain, scenario.task, scenario.options);
-  const std::string prefix = scenario.source.empty() ? std::string{} : scenario.source + ": ";
-  const Status state_status = solver.set_state(scenario.state);
-  if (state_status < Status::Ok) {
-    throw SolveError(state_status, prefix + explain(solver, scenario.state, state_status));
-  }
-  Report report = make_report(solver, scenario.state, scenario.robot.name);
-  report.source = scenario.source;
-  report.warnings = scenario.warnings;
-  report.faults.reserve(scenario.faults.size());
-  for (const FaultSet& fault : scenario.faults) {
-    FaultReport f{fault, {}};
-    for (Strategy strategy : scenario.strategies) {
-      Result result;
-      const Status status = solver.solve(fault, strategy, result);
-      if (status < Status::Ok) {
-        throw SolveError(status, prefix + explain(solver, scenario.state, status, &fault, strategy));
-      }
-      f.results.push_back(result);
-    }
-    report.faults.push_back(std::move(f));
-  }
-  return report;
-}
-
 namespace {
 
 // Names, sources and warnings are the input's bytes, not necessarily UTF-8 (yaml-cpp passes
@@ -354,9 +414,15 @@ std::string to_table(const Report& r) {
       << joints << " (rank " << r.rank << ")\n";
   out << "limits    torque limits bound " << (r.motor_torque_bounded ? "the motor torque G + tau + U" : "tau + U")
       << "; optimal prefers the " << to_string(r.prefer) << " to give way\n";
-  out << "jumps     dF = F~ - F (after minus before)\n";
+  out << "jumps     dF = F~ - F (after minus before); norms " << (has_weights(r) ? "||W dF||, " + weights_text(r) : "||dF||")
+      << "\n";
   for (const std::string& w : r.warnings) out << "warning   " << w << "\n";
   out << "\n";
+  if (r.status < Status::Ok) {
+    out << "no answer " << r.message << "\n";
+    for (const FaultReport& f : r.faults) out << "fault: " << locked_text(f.faults) << ": " << status_name(r.status) << "\n";
+    return out.str();
+  }
 
   table.row("before the fault", component_headers(r));
   table.row("  task force F", cells(r.task_force));
@@ -380,8 +446,14 @@ std::string to_table(const Report& r) {
       table.row("", component_headers(r));
       table.row("  jump at fault dF0", cells(f.results.front().jump_at_fault));
     }
-    for (const Result& res : f.results) {
-      out << "\n  " << to_string(res.strategy) << ": " << status_name(res.status) << "\n";
+    for (std::size_t k = 0; k < f.results.size(); ++k) {
+      const Result& res = f.results[k];
+      out << "\n  " << to_string(res.strategy) << ": " << status_name(res.status);
+      if (res.status < Status::Ok) {
+        out << " (no answer: " << (k < f.messages.size() ? f.messages[k] : std::string{}) << ")\n";
+        continue;
+      }
+      out << "\n";
       table.row("", joint_headers(r));
       table.row("    torque tau + U", cells(res.torque, res.locked));
       table.row("    torque change U", cells(res.torque_change, res.locked));
@@ -399,6 +471,64 @@ std::string to_table(const Report& r) {
         out << "   (" << res.iterations << " iterations, torque bound: "
             << (res.motor_torque_bounded ? "motor" : "task") << ")";
       }
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::string to_ranking_table(const Report& r) {
+  std::ostringstream out;
+  out << "robot     " << r.robot << "\n";
+  if (!r.source.empty()) out << "scenario  " << r.source << "\n";
+  out << "jumps     " << (has_weights(r) ? "||W dF||, " + weights_text(r) : "||dF|| in " + norm_unit(r))
+      << "; worst first\n";
+  for (const std::string& w : r.warnings) out << "warning   " << w << "\n";
+  if (r.status < Status::Ok) out << "no answer " << r.message << "\n";
+  out << "\n";
+  std::vector<Strategy> strategies;
+  if (!r.faults.empty()) {
+    for (const Result& res : r.faults.front().results) strategies.push_back(res.strategy);
+  }
+  std::size_t locked_width = 6;
+  for (const FaultReport& f : r.faults) locked_width = std::max(locked_width, locked_label(f.faults).size());
+  constexpr int kNumber = 14;
+  constexpr int kStatus = 25;
+  out << std::left << std::setw(static_cast<int>(locked_width) + 2) << "locked" << std::right << std::setw(kNumber)
+      << "|dF0|";
+  for (Strategy k : strategies) {
+    out << "  " << std::setw(kNumber) << (std::string(to_string(k)) + " |dF|") << " " << std::left
+        << std::setw(kStatus) << "status" << std::right;
+  }
+  out << "\n";
+  for (const FaultReport& f : r.faults) {
+    std::ostringstream line;
+    const bool state_ok = r.status >= Status::Ok;
+    line << std::left << std::setw(static_cast<int>(locked_width) + 2) << locked_label(f.faults) << std::right
+         << std::setw(kNumber)
+         << (state_ok && !f.results.empty() && f.results.front().status != Status::InvalidInput
+                 ? fixed(f.results.front().jump_at_fault_norm)
+                 : std::string("-"));
+    for (const Result& res : f.results) {
+      line << "  " << std::setw(kNumber) << (res.status < Status::Ok ? std::string("-") : fixed(res.final_jump_norm))
+           << " " << std::left << std::setw(kStatus) << status_name(res.status) << std::right;
+    }
+    std::string text = line.str();
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    out << text << "\n";
+  }
+  if (r.summary) {
+    const FaultSummary& s = *r.summary;
+    out << "\n" << s.fault_sets << " fault set" << (s.fault_sets == 1 ? "" : "s");
+    if (s.has_worst_jump) {
+      out << "; largest jump at the fault: " << fixed(s.worst_jump_at_fault) << " (" << locked_text(s.worst_jump_locked)
+          << ")";
+    }
+    out << "\n";
+    for (const StrategySummary& k : s.strategies) {
+      out << "  " << std::left << std::setw(12) << to_string(k.strategy) << std::right << k.recoverable
+          << " recoverable, " << k.degraded << " degraded, " << k.failed << " failed";
+      if (k.has_worst) out << "; worst " << fixed(k.worst_final_jump) << " (" << locked_text(k.worst) << ")";
       out << "\n";
     }
   }
@@ -436,6 +566,16 @@ std::string to_csv(const Report& r) {
     }
     for (const Result& res : f.results) {
       const bool optimal = res.strategy == Strategy::Optimal;
+      if (res.status < Status::Ok) {
+        // No answer: the fault, the strategy and the status; every number empty.
+        std::vector<std::string> row(columns.size());
+        row[0] = fault;
+        row[1] = to_string(res.strategy);
+        row[2] = status_name(res.status);
+        for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << row[i];
+        out << "\n";
+        continue;
+      }
       std::vector<std::string> row = {fault, to_string(res.strategy), status_name(res.status),
                                       std::to_string(res.rank_after), exact_number(res.final_jump_norm)};
       for (const TaskVector* v : {&res.jump_at_fault, &res.manipulator_force, &res.human_force, &res.human_change,

@@ -628,8 +628,8 @@ ForceTask Parser::parse_task(const std::optional<Item>& item, const Chain& chain
   task.components = ForceTask::forces();
   task.joints.clear();
   if (item) {
-    expect_map(*item, "a map with frame, components, joints");
-    check_keys(*item, {"frame", "components", "joints"});
+    expect_map(*item, "a map with frame, components, joints, weights");
+    check_keys(*item, {"frame", "components", "joints", "weights"});
     if (std::optional<Item> frame = find(*item, "frame")) {
       task.frame = word(*frame, "frame", {"tool", "base"}) == "tool" ? Frame::Tool : Frame::Base;
     }
@@ -663,6 +663,14 @@ ForceTask Parser::parse_task(const std::optional<Item>& item, const Chain& chain
           }
         }
         task.joints.push_back(j);
+      }
+    }
+    if (std::optional<Item> weights = find(*item, "weights")) {
+      const std::size_t m = task.components.size();
+      task.weights = numbers(*weights, m, "one per task component, task.components has " + std::to_string(m));
+      const std::vector<Item> items = list(*weights, "");
+      for (std::size_t i = 0; i < m; ++i) {
+        if (!(task.weights[i] > 0.0)) fail(items[i], "a weight must be positive, got " + number_text(task.weights[i]));
       }
     }
   }
@@ -772,8 +780,28 @@ void Parser::parse_faults(const Item& item, Scenario& s) {
     for (int j : task_joints) s.faults.push_back(FaultSet{j});
     return;
   }
+  if (item.node.IsMap()) {
+    // {up_to: K}: every set of 1..K locked task joints, by size, then lexicographic.
+    check_keys(item, {"up_to"});
+    const std::optional<Item> up_to = find(item, "up_to");
+    if (!up_to) fail(item, "expected {up_to: K}, K the largest number of joints locked together");
+    const int nt = static_cast<int>(task_joints.size());
+    const double k = number(*up_to);
+    if (k != std::floor(k)) fail(*up_to, "up_to must be a whole number, got " + number_text(k));
+    if (k < 1 || k > nt) {
+      fail(*up_to, "up_to " + number_text(k) + " is out of range 1.." + std::to_string(nt) + " (the task has " +
+                       std::to_string(nt) + " joint" + (nt == 1 ? "" : "s") + ")");
+    }
+    s.faults_up_to = static_cast<int>(k);
+    for (int size = 1; size <= s.faults_up_to; ++size) {
+      const std::vector<FaultSet> part = fault_sets(task_joints, size);
+      s.faults.insert(s.faults.end(), part.begin(), part.end());
+    }
+    return;
+  }
   if (!item.node.IsSequence()) {
-    fail(item, "expected a list of fault sets such as [[2], [1, 3]], or the word all; got " + describe(item.node));
+    fail(item, "expected a list of fault sets such as [[2], [1, 3]], {up_to: K}, or the word all; got " +
+                   describe(item.node));
   }
   const std::vector<Item> entries = list(item, "a list of fault sets");
   if (entries.empty()) fail(item, "the list is empty: give at least one fault set, such as [2], or the word all");
@@ -861,6 +889,7 @@ Scenario Parser::parse(const std::string& yaml_text) {
              .options = {},
              .faults = {},
              .all_single_faults = false,
+             .faults_up_to = 0,
              .strategies = {},
              .warnings = {}};
   s.state.q = q;

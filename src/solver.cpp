@@ -246,6 +246,11 @@ Solver::Solver(Chain chain, const ForceTask& task, const SolverOptions& options)
   nt_ = static_cast<int>(task_.joints.size());
   for (int i = 0; i < m_; ++i) rows_[static_cast<std::size_t>(i)] = static_cast<int>(task_.components[static_cast<std::size_t>(i)]);
   for (int i = 0; i < nt_; ++i) columns_[static_cast<std::size_t>(i)] = task_.joints[static_cast<std::size_t>(i)];
+  weights_.setOnes(m_);
+  for (std::size_t i = 0; i < task_.weights.size(); ++i) {
+    weights_[static_cast<Eigen::Index>(i)] = task_.weights[i];
+    weighted_ = weighted_ || task_.weights[i] != 1.0;
+  }
 
   torque_min_.setConstant(nt_, -kInf);
   torque_max_.setConstant(nt_, kInf);
@@ -507,6 +512,7 @@ Status Solver::solve(const FaultSet& faults, Strategy strategy, Result& out) noe
   out.strategy = strategy;
   out.faults = faults;
   out.iterations = 0;
+  out.jump_at_fault_norm = 0.0;
   out.status = Status::Ok;
   out.human_active = out.torque_active = out.torque_violation = out.human_saturated = 0;
   out.motor_torque_bounded = motor_bounded_;
@@ -534,6 +540,7 @@ Status Solver::solve(const FaultSet& faults, Strategy strategy, Result& out) noe
     if ((locked >> c) & 1u) jump0_.noalias() -= p_.col(c) * tau_[c];
   }
   out.jump_at_fault = jump0_;
+  out.jump_at_fault_norm = weighted_norm(jump0_);
 
   if (strategy == Strategy::Optimal) {
     optimal_strategy(out);
@@ -806,6 +813,14 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
   pb.C.leftCols(h_) = pk_scaled_;
   pb.C.rightCols(m_).setIdentity();
   pb.d = -jump0_;
+  if (weighted_) {
+    // Stage 1 minimises ||W dF||: the rows of the least-squares problem scaled by W. The
+    // later stages keep this as their equality (W is invertible, so the set is the same).
+    for (int i = 0; i < m_; ++i) {
+      pb.C.row(i) *= weights_[i];
+      pb.d[i] *= weights_[i];
+    }
+  }
   pb.E.resize(0, nv);
   pb.f.resize(0);
   const int cap = options_.max_iterations > 0 ? options_.max_iterations : -1;  // -1: bvls default
@@ -883,7 +898,7 @@ void Solver::finish(Result& out) noexcept {
     out.manipulator_force.noalias() += p_.col(c) * out.torque[c];
   }
   out.final_jump = out.manipulator_force + out.human_force - task_force_;
-  out.final_jump_norm = out.final_jump.norm();
+  out.final_jump_norm = weighted_norm(out.final_jump);
   if (any_torque_limit_) {
     for (int c = 0; c < nt_; ++c) {
       const double motor = gravity_[c] + out.torque[c];
@@ -893,7 +908,7 @@ void Solver::finish(Result& out) noexcept {
       }
     }
   }
-  const double scale = 1.0 + task_force_.norm() + out.jump_at_fault.norm();
+  const double scale = 1.0 + weighted_norm(task_force_) + out.jump_at_fault_norm;
   if (out.status != Status::IterationLimit) {
     out.status = out.final_jump_norm <= options_.jump_tolerance * scale ? Status::Ok : Status::Degraded;
   }

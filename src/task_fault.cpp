@@ -56,6 +56,19 @@ ForceTask resolve_task(const Chain& chain, const ForceTask& task) {
   if (!(out.rank_tolerance > 0.0 && out.rank_tolerance < 1.0)) {
     throw std::invalid_argument("task rank_tolerance: must be in (0, 1)");
   }
+  if (!out.weights.empty()) {
+    if (out.weights.size() != out.components.size()) {
+      throw std::invalid_argument("task weights: needs one weight per task component (" +
+                                  std::to_string(out.components.size()) + "), got " +
+                                  std::to_string(out.weights.size()));
+    }
+    for (std::size_t i = 0; i < out.weights.size(); ++i) {
+      if (!(std::isfinite(out.weights[i]) && out.weights[i] > 0.0)) {
+        throw std::invalid_argument("task weights: weight " + std::to_string(i + 1) + " (" +
+                                    to_string(out.components[i]) + ") must be positive and finite");
+      }
+    }
+  }
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include "support/child.hpp"
 #include "support/cli.hpp"
 
+#include "ftforce/analysis.hpp"
 #include "ftforce/paper.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/robots.hpp"
@@ -116,7 +117,7 @@ TEST(ScenarioPaper, CaseTwoParsesIntoThePapersCase) {
 }
 
 TEST(ScenarioPaper, CaseOneRunReproducesTables3And4) {
-  const report::Report r = report::run(load_scenario_file(kExamples + "/paper_case1.yaml"));
+  const report::Report r = analysis::run(load_scenario_file(kExamples + "/paper_case1.yaml"));
   ASSERT_EQ(r.faults.size(), 1u);
   ASSERT_EQ(r.faults[0].results.size(), 3u);
   const Result& robot_first = r.faults[0].results[0];
@@ -175,7 +176,7 @@ TEST(ScenarioCli, JsonHasFullDoublePrecision) {
   const CliRun run = test::run_cli({"solve", kExamples + "/paper_case2.yaml", "--format", "json"});
   ASSERT_EQ(run.status, 0) << run.err;
   const nlohmann::json j = nlohmann::json::parse(run.out);
-  const report::Report r = report::run(load_scenario_file(kExamples + "/paper_case2.yaml"));
+  const report::Report r = analysis::run(load_scenario_file(kExamples + "/paper_case2.yaml"));
   EXPECT_EQ(j["torque"][0].get<double>(), r.torque[0]);  // bit for bit
   EXPECT_EQ(j["faults"][0]["strategies"]["robot_first"]["final_jump_norm"].get<double>(),
             r.faults[0].results[0].final_jump_norm);
@@ -200,7 +201,7 @@ TEST(ScenarioCli, CsvHasTheHeaderAndOneRowPerFaultAndStrategy) {
   std::istringstream lines(run.out);
   std::string header;
   std::getline(lines, header);
-  const report::Report r = report::run(s);
+  const report::Report r = analysis::run(s);
   std::string expected;
   for (const std::string& column : report::csv_columns(r)) expected += (expected.empty() ? "" : ",") + column;
   EXPECT_EQ(header, expected);
@@ -478,7 +479,7 @@ const std::string kNotUtf8 =
 
 TEST(ScenarioRun, JsonReplacesBytesThatAreNotUtf8) {
   // Finding 2: dump() threw nlohmann type_error 316 on the name (and on a Latin-1 file name).
-  const report::Report r = report::run(load_scenario_string(kNotUtf8, "caf\xe9.yaml", kExamples));
+  const report::Report r = analysis::run(load_scenario_string(kNotUtf8, "caf\xe9.yaml", kExamples));
   std::string one, both;
   ASSERT_NO_THROW(one = report::to_json(r));
   ASSERT_NO_THROW(both = report::to_json(std::vector<report::Report>{r, r}));
@@ -527,14 +528,27 @@ TEST(ScenarioCli, BadScenarioExitsTwoWithOneLineAndNoOutput) {
   fs::remove_all(dir);
 }
 
-TEST(ScenarioCli, InfeasibleBeforeFaultExitsTwoNamingTheComponent) {
+TEST(ScenarioCli, InfeasibleBeforeFaultExitsThreeWithTheDocumentNamingTheComponent) {
+  // No answer before the fault is not bad input: the complete document, its status, exit 3.
   const fs::path dir = scenario_scratch("infeasible_cli");
   const fs::path scenario = dir / "infeasible.yaml";
   std::ofstream(scenario) << edit("  force: [5, 10, 5]", "  force: [5, 25, 5]");
   const fs::path out = dir / "result.csv";
-  test::expect_cli_error({"solve", scenario.string(), "--format", "csv", "--output", out.string()},
-                         {"infeasible_before_fault: the pre-fault human force fy = 25 N is outside its limit [-20, 20]"});
-  EXPECT_FALSE(fs::exists(out));
+  const std::string why = "infeasible_before_fault: the pre-fault human force fy = 25 N is outside its limit [-20, 20]";
+  const test::CliRun csv = test::run_cli({"solve", scenario.string(), "--format", "csv", "--output", out.string()});
+  EXPECT_EQ(csv.status, 3) << csv.err;
+  EXPECT_TRUE(csv.out.empty());
+  EXPECT_NE(csv.err.find(why), std::string::npos) << csv.err;
+  const std::string rows = test::read_file(out);
+  EXPECT_EQ(test::count_lines(rows), 1 + 3) << rows;  // the header, one row per strategy
+  EXPECT_NE(rows.find("\n2,robot_first,infeasible_before_fault,"), std::string::npos) << rows;
+  const test::CliRun json = test::run_cli({"solve", scenario.string(), "--format", "json"});
+  EXPECT_EQ(json.status, 3);
+  const nlohmann::json doc = nlohmann::json::parse(json.out);
+  EXPECT_EQ(doc["status"], "infeasible_before_fault");
+  EXPECT_NE(doc["message"].get<std::string>().find(why), std::string::npos);
+  EXPECT_TRUE(doc["task_force"].is_null());
+  EXPECT_EQ(doc["faults"][0]["strategies"]["optimal"]["status"], "infeasible_before_fault");
   fs::remove_all(dir);
 }
 
@@ -549,23 +563,25 @@ TEST(ScenarioCli, UnknownFormatExitsTwo) {
 // ---- the solver's negative statuses, explained -------------------------------------------------
 
 TEST(ScenarioRun, PrefaultTorqueBeyondItsLimitNamesTheJoint) {
-  // The optimal strategy needs the motor torque within its limits before the fault.
+  // The optimal strategy needs the motor torque within its limits before the fault. It has
+  // no answer, with its status and message; the paper's strategy beside it still answers.
   const std::string yaml = edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque_limit: [100, 3, 100]\n") +
                            "strategies: [robot_first, optimal]\n";
   const Scenario s = parse(yaml);
-  try {
-    (void)report::run(s);
-    FAIL() << "no error";
-  } catch (const report::SolveError& e) {
-    EXPECT_EQ(e.status(), Status::InfeasibleBeforeFault);
-    const std::string message = e.what();
-    EXPECT_EQ(message.rfind("case.yaml: infeasible_before_fault: the pre-fault torque of joint 2 (G + tau = ", 0), 0u)
-        << message;
+  const report::Report failed = analysis::run(s);
+  EXPECT_TRUE(analysis::any_failed(failed));
+  ASSERT_EQ(failed.faults[0].results.size(), 2u);
+  EXPECT_EQ(failed.faults[0].results[0].status, Status::Degraded);
+  EXPECT_EQ(failed.faults[0].results[1].status, Status::InfeasibleBeforeFault);
+  {
+    const std::string message = failed.faults[0].messages[1];
+    EXPECT_EQ(message.rfind("infeasible_before_fault: the pre-fault torque of joint 2 (G + tau = ", 0), 0u) << message;
     EXPECT_NE(message.find("is outside its limit [-3, 3] N m"), std::string::npos) << message;
     EXPECT_NE(message.find("strategy optimal"), std::string::npos) << message;
+    EXPECT_TRUE(failed.faults[0].messages[0].empty());
   }
   // The paper's strategies only report the violation.
-  const report::Report r = report::run(parse(edit("  force: [45, 70, 5]\n",
+  const report::Report r = analysis::run(parse(edit("  force: [45, 70, 5]\n",
                                                   "  force: [45, 70, 5]\n  torque_limit: [100, 3, 100]\n") +
                                              "strategies: [robot_first]\n"));
   EXPECT_EQ(r.faults[0].results[0].status, Status::Degraded);
@@ -603,7 +619,7 @@ TEST(ScenarioParse, TorqueInputLimitsAndNamedJoints) {
   EXPECT_EQ(s.strategies, std::vector<Strategy>{Strategy::Optimal});
   EXPECT_EQ(s.options.prefer, Prefer::Human);
   EXPECT_FALSE(s.options.gravity);
-  const report::Report r = report::run(s);
+  const report::Report r = analysis::run(s);
   ASSERT_EQ(r.faults.size(), 2u);
 }
 
@@ -649,7 +665,7 @@ TEST(ScenarioParse, InlineModifiedDhArm) {
                                                {JointType::Revolute, 0.35, 0, 0, 0, 0}});
   const Transform a = tool_pose(s.chain, s.state.q), b = tool_pose(reference, s.state.q);
   EXPECT_LT((a.matrix() - b.matrix()).norm(), 1e-12);
-  const report::Report r = report::run(s);
+  const report::Report r = analysis::run(s);
   EXPECT_EQ(r.faults.size(), 3u);
 }
 
@@ -700,7 +716,7 @@ TEST(ScenarioParse, DegreesAndRadiansGiveTheSameResult) {
     EXPECT_EQ(a.angle_unit, AngleUnit::Degree);
     EXPECT_EQ(b.angle_unit, AngleUnit::Radian);
     EXPECT_DOUBLE_EQ(a.chain.joint(0).q_max, b.chain.joint(0).q_max);
-    const report::Report ra = report::run(a), rb = report::run(b);
+    const report::Report ra = analysis::run(a), rb = analysis::run(b);
     ASSERT_EQ(ra.faults.size(), rb.faults.size());
     for (Eigen::Index i = 0; i < ra.torque.size(); ++i) EXPECT_NEAR(ra.torque[i], rb.torque[i], 1e-12);
     for (std::size_t f = 0; f < ra.faults.size(); ++f) {

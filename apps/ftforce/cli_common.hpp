@@ -19,8 +19,10 @@ namespace ftforce::cli {
 
 /// Exit statuses of the tool.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitUsage = 2;     ///< bad input: one line on stderr, nothing on stdout
-inline constexpr int kExitInternal = 3;  ///< an exception that is not a std::exception
+inline constexpr int kExitUsage = 2;      ///< bad input: one line on stderr, nothing on stdout
+inline constexpr int kExitFailed = 3;     ///< a complete document, but some answers failed (status < 0)
+inline constexpr int kExitInterrupt = 130;  ///< stopped by SIGINT (`sweep`): no --output file
+inline constexpr int kExitInternal = 70;  ///< an exception that is not a std::exception (EX_SOFTWARE)
 
 /// A bad input. main prints "ftforce: error: <what()>" on one line and exits kExitUsage,
 /// as it does for every std::exception (the library's std::invalid_argument included).
@@ -54,6 +56,10 @@ void register_kinematics(CLI::App& app, CommandRunner& run);
 void register_solve(CLI::App& app, CommandRunner& run);
 /// `ftforce paper`: the paper's tables reproduced, with the optimum beside them.
 void register_paper(CLI::App& app, CommandRunner& run);
+/// `ftforce faults`: every fault set of a scenario at its pose, ranked worst first.
+void register_faults(CLI::App& app, CommandRunner& run);
+/// `ftforce sweep`: the fault table over a grid, random samples or a path of poses.
+void register_sweep(CLI::App& app, CommandRunner& run);
 
 // --- the robot a subcommand works on --------------------------------------------------------------
 /// Where "the robot" comes from: --robot NAME (a built-in model) or --urdf PATH

@@ -3,11 +3,15 @@
 // and prints the results (formats: docs/scenario-format.md).
 //
 // Errors (one line on stderr, nothing on stdout, no --output file, exit 2, via main's error
-// contract): a scenario that does not parse or validate ("file:line: key: problem"), and a
-// Solver Status < 0 ("file: infeasible_before_fault: the pre-fault torque of joint 2 ...").
-// A degraded answer (a force jump remains) is a valid answer: exit 0.
+// contract): a scenario that does not parse or validate ("file:line: key: problem").
+// A Solver Status < 0 (e.g. "infeasible_before_fault: the pre-fault torque of joint 2 ...")
+// is not an error of the input: the document is complete, that result carries its status
+// and message, and the exit status is 3. A degraded answer (a force jump remains) is a
+// valid answer: exit 0.
+#include "cli_analysis.hpp"
 #include "cli_common.hpp"
 
+#include "ftforce/analysis.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 
@@ -46,12 +50,12 @@ void register_solve(CLI::App& app, CommandRunner& run) {
   add_output_option(*sub, options->output);
   run.add(sub, [options] {
     const Scenario scenario = load_scenario_file(options->scenario);
-    const report::Report result = report::run(scenario);
+    const report::Report result = analysis::run(scenario);
     const std::string text = render(result, options->format);
     // Only once the whole answer exists: warnings (stderr), then the output.
     for (const std::string& warning : result.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     write_output(options->output, text);
-    return kExitOk;
+    return report_failures(result);
   });
 }
 

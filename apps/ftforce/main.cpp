@@ -16,8 +16,10 @@
 // Error contract (tests/test_cli.cpp checks it): a bad input of any kind — a CLI11 parse
 // error, a UsageError, any std::exception (the library's std::invalid_argument naming the
 // field) — prints exactly one line "ftforce: error: <what>" on stderr, nothing on stdout,
-// and exits 2. --help prints the help on stdout and exits 0. Anything that is not a
-// std::exception exits 3 with "ftforce: internal error".
+// and exits 2. --help prints the help on stdout and exits 0. A complete document in which
+// some answers failed (a Solver Status < 0, `solve` and `faults`) exits 3; a sweep stopped
+// by Ctrl-C exits 130. Anything that is not a std::exception exits 70 (EX_SOFTWARE) with
+// "ftforce: internal error".
 #include "cli_common.hpp"
 
 #include <CLI/CLI.hpp>
@@ -36,6 +38,8 @@ void register_all(CLI::App& app, CommandRunner& run) {
   ftforce::cli::register_kinematics(app, run);
   ftforce::cli::register_solve(app, run);
   ftforce::cli::register_paper(app, run);
+  ftforce::cli::register_faults(app, run);
+  ftforce::cli::register_sweep(app, run);
 }
 
 int print_error(const std::string& message) {

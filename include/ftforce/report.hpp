@@ -1,5 +1,5 @@
 // ftforce/report.hpp — the results of a cooperation under faults, as `ftforce solve`, the
-// `paper` command and the analysis tools print them: JSON (the contract in
+// `paper` command and the analysis tools (ftforce/analysis.hpp, which runs them) print them: JSON (the contract in
 // docs/scenario-format.md), a fixed-width table and CSV.
 // Room: report layer. Reads Solver state and Results; nlohmann::json is a private
 // dependency (the API speaks std::string). Joints are 1-based in every output, jumps are
@@ -9,16 +9,39 @@
 #include "ftforce/scenario.hpp"
 #include "ftforce/solver.hpp"
 
-#include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace ftforce::report {
 
-/// The results of one fault set, one per strategy (in the order they were run).
+/// The results of one fault set, one per strategy (in the order they were run). A result
+/// with status < 0 is no answer: its numbers are not meaningful and `messages` (parallel to
+/// `results`, empty strings for answers) says why.
 struct FaultReport {
   FaultSet faults;
   std::vector<Result> results;
+  std::vector<std::string> messages;
+};
+
+/// One strategy's line of a fault summary (`ftforce faults`).
+struct StrategySummary {
+  Strategy strategy = Strategy::RobotFirst;
+  int recoverable = 0;   ///< status ok
+  int degraded = 0;      ///< status > 0: a jump remains, or the iteration cap
+  int failed = 0;        ///< status < 0: no answer
+  bool has_worst = false;      ///< some fault set has an answer
+  FaultSet worst;              ///< the answered fault set with the largest final jump norm
+  double worst_final_jump = 0.0;
+};
+
+/// The summary of a fault table: counts and worst entries (analysis::summarise).
+struct FaultSummary {
+  int fault_sets = 0;
+  bool has_worst_jump = false;
+  FaultSet worst_jump_locked;        ///< the fault set with the largest ||W dF0||
+  double worst_jump_at_fault = 0.0;
+  std::vector<StrategySummary> strategies;  ///< in the order the strategies ran
 };
 
 /// A run: the state before the fault (from the Solver) and the results of every fault set.
@@ -28,6 +51,11 @@ struct Report {
   ForceTask task;                       ///< resolved: joints explicit, 0-based
   std::vector<JointType> joint_types;   ///< per task joint (N m for revolute, N for prismatic)
   std::vector<std::string> joint_names; ///< per task joint
+  /// set_state's status. < 0: the state before the fault has no answer (`message` says
+  /// why); the pre-fault numbers below are then not meaningful and every result carries
+  /// this status.
+  Status status = Status::Ok;
+  std::string message;
   // Before the fault (vectors over task components, m, or task joints, nt).
   TaskVector task_force;                ///< F = P tau + hF
   TaskVector manipulator_force;         ///< P tau
@@ -41,23 +69,14 @@ struct Report {
   Prefer prefer = Prefer::Robot;
   std::vector<FaultReport> faults;
   std::vector<std::string> warnings;
+  /// Set by `ftforce faults` (analysis::rank_faults): written as the JSON's `summary`.
+  std::optional<FaultSummary> summary;
 };
 
-/// The pre-fault part of a report from a Solver after a successful set_state (has_state());
-/// `state` gives the human's limits. `faults` is left empty for the caller to fill.
+/// The pre-fault part of a report from a Solver; `state` gives the human's limits. After a
+/// failed set_state (no has_state()), the state's numbers are left empty. `faults` is left
+/// empty for the caller to fill.
 [[nodiscard]] Report make_report(const Solver& solver, const Cooperation& state, std::string robot);
-
-/// A run that has no answer: a Solver Status < 0. what() is one line naming the problem,
-/// e.g. "case.yaml: infeasible_before_fault: the pre-fault torque of joint 2 (G + tau =
-/// 31.2 N m) is outside its limit [-28, 28] N m".
-class SolveError : public std::runtime_error {
- public:
-  SolveError(Status status, const std::string& message) : std::runtime_error(message), status_(status) {}
-  [[nodiscard]] Status status() const noexcept { return status_; }
-
- private:
-  Status status_;
-};
 
 /// Why `status` (< 0) came back from set_state (`fault` null) or from solve of `fault` by
 /// `strategy`: one line, without a source prefix, computed from the solver's accessors
@@ -65,10 +84,10 @@ class SolveError : public std::runtime_error {
 [[nodiscard]] std::string explain(const Solver& solver, const Cooperation& state, Status status,
                                   const FaultSet* fault = nullptr, Strategy strategy = Strategy::RobotFirst);
 
-/// Runs a scenario: one Solver, set_state once, then solve for each fault set and strategy.
-/// Throws SolveError (prefixed with the source) when any Status is < 0, and
-/// std::invalid_argument when the Solver rejects the task or options.
-[[nodiscard]] Report run(const Scenario& scenario);
+/// The fault set as joint numbers joined by '+' ("2+4"), as the sweep's columns write it.
+[[nodiscard]] std::string locked_label(const FaultSet& faults);
+/// Shortest decimal text that reads back as the same double; "inf", "-inf", "nan".
+[[nodiscard]] std::string exact_number(double value);
 
 /// The JSON document of `ftforce solve` (docs/scenario-format.md), full double precision,
 /// ending in a newline. Infinite limits are written as null.
@@ -77,6 +96,9 @@ class SolveError : public std::runtime_error {
 [[nodiscard]] std::string to_json(const std::vector<Report>& reports, int indent = 2);
 /// Fixed-width text: the state before the fault, then one block per fault and strategy.
 [[nodiscard]] std::string to_table(const Report& report);
+/// `ftforce faults`' table: one line per fault set in the report's order (the jump at the
+/// fault, each strategy's final jump and status), then the summary when there is one.
+[[nodiscard]] std::string to_ranking_table(const Report& report);
 /// CSV: a header line, then one row per (fault, strategy), full double precision.
 [[nodiscard]] std::string to_csv(const Report& report);
 /// The CSV header's column names for this report's components and task joints.

@@ -81,6 +81,7 @@ struct Scenario {
   /// Fault sets in file order (0-based chain joints, all within task.joints).
   std::vector<FaultSet> faults;
   bool all_single_faults = false;  ///< the file said `faults: all`
+  int faults_up_to = 0;            ///< the file said `faults: {up_to: K}` (K), else 0
   /// Strategies in file order (default: robot_first, human_first, optimal).
   std::vector<Strategy> strategies;
   /// Non-fatal findings, one line each: URDF loader warnings, q outside a joint's range,

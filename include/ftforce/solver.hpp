@@ -91,6 +91,7 @@ struct Result {
   FaultSet faults;
   int rank_after = 0;                 ///< rank of Pk, the reduced pseudo-inverse
   TaskVector jump_at_fault;           ///< dF0 = -P_k tau_k, before any compensation
+  double jump_at_fault_norm = 0.0;    ///< ||W dF0|| (W: the task's weights, identity by default)
   TaskJointVector torque;             ///< tau + U after compensation (locked joints: tau, unchanged)
   TaskJointVector torque_change;      ///< U (zero for locked joints)
   std::uint32_t locked = 0;           ///< bit i: task joint i (task order) is locked
@@ -98,7 +99,7 @@ struct Result {
   TaskVector human_force;             ///< hF + dh, the human's total force afterwards
   TaskVector human_change;            ///< dh
   TaskVector final_jump;              ///< dF after compensation
-  double final_jump_norm = 0.0;
+  double final_jump_norm = 0.0;       ///< ||W dF|| (W: the task's weights, identity by default)
   std::uint32_t human_saturated = 0;  ///< bit i: component i of the human force is at a limit and wanted more
   std::uint32_t human_active = 0;     ///< (optimal) bit i: human component i at a bound
   std::uint32_t torque_active = 0;    ///< (optimal) bit i: task joint i at a torque bound
@@ -128,6 +129,12 @@ class Solver {
   [[nodiscard]] const SolverOptions& options() const noexcept { return options_; }
   [[nodiscard]] int task_size() const noexcept { return m_; }
   [[nodiscard]] int task_joint_count() const noexcept { return nt_; }
+  /// The weights of the jump norms, one per task component (all 1 unless the task gives them).
+  [[nodiscard]] const TaskVector& weights() const noexcept { return weights_; }
+  /// ||W v|| for a vector over the task components; ||v|| when the weights are all 1.
+  [[nodiscard]] double weighted_norm(const TaskVector& v) const noexcept {
+    return weighted_ ? v.cwiseProduct(weights_).norm() : v.norm();
+  }
 
   // State of the last successful set_state (valid while has_state()).
   [[nodiscard]] bool has_state() const noexcept { return has_state_; }
@@ -194,6 +201,8 @@ class Solver {
   bool motor_bounded_ = false;
   bool any_torque_limit_ = false;          // some task joint has a finite limit
   bool has_state_ = false;
+  TaskVector weights_;                     // W's diagonal (m), all 1 by default
+  bool weighted_ = false;                  // some weight differs from 1
 
   // State.
   Kinematics fk_;

@@ -40,6 +40,13 @@ struct ForceTask {
   /// Singular values below rank_tolerance * (largest singular value) count as zero in
   /// every pseudo-inverse. Relative, so it does not depend on the robot's scale.
   double rank_tolerance = 1e-10;
+  /// Weight of each task component in every jump norm, ||W v|| with W = diag(weights):
+  /// one positive finite weight per component, or empty for all 1. Mixed units (a wrench
+  /// in N and N m) need them: 1 for the forces and 1/L for the moments, L a characteristic
+  /// length (e.g. [1, 1, 1, 10, 10, 10] for L = 0.1 m; docs/analysis.md). The paper's
+  /// strategies keep their formulas (only their norms are weighted); Strategy::Optimal
+  /// minimises ||W dF||, its later stages unchanged.
+  std::vector<double> weights;
 
   static std::vector<Component> forces() { return {Component::Fx, Component::Fy, Component::Fz}; }
   static std::vector<Component> wrench() {

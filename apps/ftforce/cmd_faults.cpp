@@ -1,0 +1,68 @@
+// apps/ftforce/cmd_faults.cpp — `ftforce faults SCENARIO.yaml [--up-to K] [--format
+// table|json|csv] [--output PATH]`: every fault set of the scenario (or every set of 1..K
+// locked task joints) at the scenario's pose by each of its strategies, worst first, with a
+// summary (docs/analysis.md). The JSON is `solve`'s document with `faults[]` ranked and one
+// more object, `summary`. Exit 0, or 3 when some answers failed (the document is complete);
+// bad input: exit 2 via main's error contract.
+#include "cli_analysis.hpp"
+#include "cli_common.hpp"
+
+#include "ftforce/analysis.hpp"
+#include "ftforce/report.hpp"
+#include "ftforce/scenario.hpp"
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+namespace ftforce::cli {
+namespace {
+
+struct FaultsOptions {
+  std::string scenario;
+  int up_to = 0;
+  std::string format = "table";
+  std::string output;
+};
+
+}  // namespace
+
+void register_faults(CLI::App& app, CommandRunner& run) {
+  auto options = std::make_shared<FaultsOptions>();
+  CLI::App* sub = app.add_subcommand("faults", "Every fault set of a scenario at its pose, ranked worst first");
+  sub->add_option("scenario", options->scenario, "Scenario file (YAML, docs/scenario-format.md)")
+      ->required()
+      ->type_name("SCENARIO.yaml");
+  sub->add_option("--up-to", options->up_to, "Every set of 1..K locked task joints instead of the scenario's faults")
+      ->type_name("K");
+  sub->add_option("--format", options->format, "Output format")
+      ->check(CLI::IsMember({"table", "json", "csv"}))
+      ->type_name("table|json|csv")
+      ->capture_default_str();
+  add_output_option(*sub, options->output);
+  run.add(sub, [options, sub] {
+    Scenario scenario = load_scenario_file(options->scenario);
+    if (sub->count("--up-to") > 0) {
+      try {
+        scenario.faults = analysis::fault_sets_up_to(scenario.task.joints, options->up_to);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--up-to: ") + e.what());
+      }
+    }
+    report::Report result = analysis::run(scenario);
+    analysis::rank_faults(result);
+    std::string text;
+    if (options->format == "json") {
+      text = report::to_json(result);
+    } else if (options->format == "csv") {
+      text = report::to_csv(result);
+    } else {
+      text = report::to_ranking_table(result);
+    }
+    for (const std::string& warning : result.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
+    write_output(options->output, text);
+    return report_failures(result);
+  });
+}
+
+}  // namespace ftforce::cli

@@ -1,0 +1,405 @@
+// analysis.cpp — runs of a scenario: at its pose, every fault ranked, and over many poses
+// (see analysis.hpp). The sweep's workers each own a Solver; the outcomes go to the sink in
+// pose order through a bounded ring, so the output does not depend on the thread count.
+#include "ftforce/analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <stdexcept>
+#include <thread>
+
+namespace ftforce::analysis {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool has_jump(Status status) { return status != Status::InvalidInput && status != Status::NoState; }
+
+// The one set of summary rules, over any table of fault sets x strategies.
+// jump(f, &norm) -> whether fault f has a jump at the fault; result(f, s, &norm) -> status.
+template <class Jump, class Answer>
+report::FaultSummary summary_of(const std::vector<FaultSet>& faults, const std::vector<Strategy>& strategies,
+                                Jump jump, Answer answer) {
+  report::FaultSummary out;
+  out.fault_sets = static_cast<int>(faults.size());
+  for (Strategy k : strategies) {
+    report::StrategySummary entry;
+    entry.strategy = k;
+    out.strategies.push_back(entry);
+  }
+  for (std::size_t f = 0; f < faults.size(); ++f) {
+    double norm = 0.0;
+    if (jump(f, norm) && (!out.has_worst_jump || norm > out.worst_jump_at_fault)) {
+      out.has_worst_jump = true;
+      out.worst_jump_at_fault = norm;
+      out.worst_jump_locked = faults[f];
+    }
+    for (std::size_t s = 0; s < strategies.size(); ++s) {
+      report::StrategySummary& k = out.strategies[s];
+      double final_norm = 0.0;
+      const Status status = answer(f, s, final_norm);
+      if (status == Status::Ok) ++k.recoverable;
+      if (status > Status::Ok) ++k.degraded;
+      if (status < Status::Ok) {
+        ++k.failed;
+        continue;
+      }
+      if (!k.has_worst || final_norm > k.worst_final_jump) {
+        k.has_worst = true;
+        k.worst_final_jump = final_norm;
+        k.worst = faults[f];
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+report::Report run(Solver& solver, const Cooperation& state, const std::vector<FaultSet>& faults,
+                   const std::vector<Strategy>& strategies, std::string robot) {
+  const Status state_status = solver.set_state(state);
+  report::Report report = report::make_report(solver, state, std::move(robot));
+  report.status = state_status;
+  if (state_status < Status::Ok) report.message = report::explain(solver, state, state_status);
+  report.faults.reserve(faults.size());
+  for (const FaultSet& fault : faults) {
+    report::FaultReport f{fault, {}, {}};
+    for (Strategy strategy : strategies) {
+      Result result;
+      Status status = state_status;
+      if (state_status < Status::Ok) {
+        result.status = state_status;
+        result.strategy = strategy;
+        result.faults = fault;
+      } else {
+        status = solver.solve(fault, strategy, result);
+      }
+      f.messages.push_back(status < Status::Ok ? (state_status < Status::Ok
+                                                       ? report.message
+                                                       : report::explain(solver, state, status, &fault, strategy))
+                                               : std::string{});
+      f.results.push_back(result);
+    }
+    report.faults.push_back(std::move(f));
+  }
+  return report;
+}
+
+report::Report run(const Scenario& scenario) {
+  Solver solver(scenario.chain, scenario.task, scenario.options);
+  report::Report report = run(solver, scenario.state, scenario.faults, scenario.strategies, scenario.robot.name);
+  report.source = scenario.source;
+  report.warnings = scenario.warnings;
+  return report;
+}
+
+bool any_failed(const report::Report& report) {
+  if (report.status < Status::Ok) return true;
+  for (const report::FaultReport& f : report.faults) {
+    for (const Result& r : f.results) {
+      if (r.status < Status::Ok) return true;
+    }
+  }
+  return false;
+}
+
+report::FaultSummary summarise(const report::Report& report) {
+  std::vector<FaultSet> faults;
+  for (const report::FaultReport& f : report.faults) faults.push_back(f.faults);
+  std::vector<Strategy> strategies;
+  if (!report.faults.empty()) {
+    for (const Result& r : report.faults.front().results) strategies.push_back(r.strategy);
+  }
+  const bool state_ok = report.status >= Status::Ok;
+  return summary_of(
+      faults, strategies,
+      [&](std::size_t f, double& norm) {
+        const report::FaultReport& fr = report.faults[f];
+        if (!state_ok || fr.results.empty() || !has_jump(fr.results.front().status)) return false;
+        norm = fr.results.front().jump_at_fault_norm;
+        return true;
+      },
+      [&](std::size_t f, std::size_t s, double& norm) {
+        const Result& r = report.faults[f].results[s];
+        norm = r.final_jump_norm;
+        return state_ok ? r.status : report.status;
+      });
+}
+
+report::FaultSummary summarise(const PoseOutcome& pose, const std::vector<FaultSet>& faults,
+                               const std::vector<Strategy>& strategies) {
+  const std::size_t ns = strategies.size();
+  const bool state_ok = pose.status >= Status::Ok;
+  return summary_of(
+      faults, strategies,
+      [&](std::size_t f, double& norm) {
+        if (!state_ok || !has_jump(pose.statuses[f * ns])) return false;
+        norm = pose.jump_at_fault_norm[f];
+        return true;
+      },
+      [&](std::size_t f, std::size_t s, double& norm) {
+        if (state_ok) norm = pose.final_jump_norm[f * ns + s];
+        return pose.statuses[f * ns + s];
+      });
+}
+
+void rank_faults(report::Report& report) {
+  std::size_t key = 0;
+  if (!report.faults.empty()) {
+    const std::vector<Result>& first = report.faults.front().results;
+    for (std::size_t s = 0; s < first.size(); ++s) {
+      if (first[s].strategy == Strategy::Optimal) key = s;
+    }
+  }
+  const bool state_ok = report.status >= Status::Ok;
+  const auto final_norm = [&](const report::FaultReport& f) {
+    if (!state_ok || key >= f.results.size() || f.results[key].status < Status::Ok) return kInf;  // no answer: worst
+    return f.results[key].final_jump_norm;
+  };
+  const auto jump_norm = [&](const report::FaultReport& f) {
+    if (!state_ok || f.results.empty() || !has_jump(f.results.front().status)) return 0.0;
+    return f.results.front().jump_at_fault_norm;
+  };
+  std::stable_sort(report.faults.begin(), report.faults.end(),
+                   [&](const report::FaultReport& a, const report::FaultReport& b) {
+                     const double fa = final_norm(a), fb = final_norm(b);
+                     if (fa != fb) return fa > fb;
+                     const double ja = jump_norm(a), jb = jump_norm(b);
+                     if (ja != jb) return ja > jb;
+                     const std::vector<int> la = a.faults.joints(), lb = b.faults.joints();
+                     return std::lexicographical_compare(la.begin(), la.end(), lb.begin(), lb.end());
+                   });
+  report.summary = summarise(report);
+}
+
+std::vector<FaultSet> fault_sets_up_to(const std::vector<int>& task_joints, int k) {
+  const int nt = static_cast<int>(task_joints.size());
+  if (k < 1 || k > nt) {
+    throw std::invalid_argument("up_to " + std::to_string(k) + " is out of range 1.." + std::to_string(nt) +
+                                " (the task has " + std::to_string(nt) + " joint" + (nt == 1 ? "" : "s") + ")");
+  }
+  std::vector<FaultSet> out;
+  for (int size = 1; size <= k; ++size) {
+    const std::vector<FaultSet> part = fault_sets(task_joints, size);
+    out.insert(out.end(), part.begin(), part.end());
+  }
+  return out;
+}
+
+// ---- poses ----------------------------------------------------------------------------------------
+
+std::size_t grid_size(const Chain& chain, const std::vector<GridAxis>& axes) {
+  if (axes.empty()) throw std::invalid_argument("the grid names no joint");
+  std::size_t total = 1;
+  std::uint32_t seen = 0;
+  for (const GridAxis& a : axes) {
+    if (a.joint < 0 || a.joint >= chain.dof()) {
+      throw std::invalid_argument("joint " + std::to_string(a.joint + 1) + " is out of range 1.." +
+                                  std::to_string(chain.dof()));
+    }
+    if ((seen >> a.joint) & 1u) throw std::invalid_argument("joint " + std::to_string(a.joint + 1) + " is named twice");
+    seen |= 1u << a.joint;
+    if (a.count < 1) throw std::invalid_argument("joint " + std::to_string(a.joint + 1) + ": COUNT must be >= 1");
+    if (!std::isfinite(a.from) || !std::isfinite(a.to)) {
+      throw std::invalid_argument("joint " + std::to_string(a.joint + 1) + ": FROM and TO must be finite");
+    }
+    total *= static_cast<std::size_t>(a.count);
+    if (total > (std::size_t{1} << 40)) throw std::invalid_argument("the grid has more than 2^40 poses");
+  }
+  return total;
+}
+
+double grid_value(const std::vector<GridAxis>& axes, std::size_t a, std::size_t index) {
+  // Row-major: the last axis varies fastest.
+  std::size_t stride = 1;
+  for (std::size_t b = axes.size(); b-- > a + 1;) stride *= static_cast<std::size_t>(axes[b].count);
+  const GridAxis& axis = axes[a];
+  const std::size_t k = (index / stride) % static_cast<std::size_t>(axis.count);
+  if (axis.count == 1) return axis.from;
+  if (k + 1 == static_cast<std::size_t>(axis.count)) return axis.to;  // the end exactly
+  return axis.from + (axis.to - axis.from) * static_cast<double>(k) / static_cast<double>(axis.count - 1);
+}
+
+std::uint64_t splitmix64(std::uint64_t z) noexcept {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+void sample_ranges(const Chain& chain, std::vector<double>& lo, std::vector<double>& hi) {
+  lo.assign(static_cast<std::size_t>(chain.dof()), 0.0);
+  hi.assign(static_cast<std::size_t>(chain.dof()), 0.0);
+  for (int j = 0; j < chain.dof(); ++j) {
+    const Joint& joint = chain.joint(j);
+    double a = joint.q_min, b = joint.q_max;
+    if (!std::isfinite(a) || !std::isfinite(b)) {
+      if (joint.type != JointType::Revolute) {
+        throw std::invalid_argument("joint " + std::to_string(j + 1) + " ('" + joint.name +
+                                    "') is prismatic and has no limits to sample within");
+      }
+      a = -std::numbers::pi;
+      b = std::numbers::pi;
+    }
+    lo[static_cast<std::size_t>(j)] = a;
+    hi[static_cast<std::size_t>(j)] = b;
+  }
+}
+
+JointVector sample_pose(const std::vector<double>& lo, const std::vector<double>& hi, std::uint64_t seed,
+                        std::size_t index) {
+  const std::size_t n = lo.size();
+  JointVector q(static_cast<Eigen::Index>(n));
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint64_t counter = static_cast<std::uint64_t>(index) * n + j + 1;
+    const std::uint64_t x = splitmix64(seed + counter * 0x9E3779B97F4A7C15ull);
+    const double u = static_cast<double>(x >> 11) * 0x1.0p-53;
+    const volatile double span = hi[j] - lo[j];  // volatile: no fused multiply-add
+    const volatile double step = u * span;
+    q[static_cast<Eigen::Index>(j)] = lo[j] + step;
+  }
+  return q;
+}
+
+// ---- the sweep -----------------------------------------------------------------------------------
+
+namespace {
+
+void solve_pose(Solver& solver, Cooperation& state, const std::vector<FaultSet>& faults,
+                const std::vector<Strategy>& strategies, Result& result, PoseOutcome& out) {
+  const std::size_t ns = strategies.size();
+  out.status = solver.set_state(state);
+  out.rank = out.status >= Status::Ok ? solver.rank() : 0;
+  out.jump_at_fault_norm.assign(faults.size(), 0.0);
+  out.final_jump_norm.assign(faults.size() * ns, 0.0);
+  out.statuses.assign(faults.size() * ns, out.status);
+  if (out.status < Status::Ok) return;
+  for (std::size_t f = 0; f < faults.size(); ++f) {
+    for (std::size_t s = 0; s < ns; ++s) {
+      const Status status = solver.solve(faults[f], strategies[s], result);
+      out.statuses[f * ns + s] = status;
+      out.final_jump_norm[f * ns + s] = result.final_jump_norm;
+      if (s == 0) out.jump_at_fault_norm[f] = result.jump_at_fault_norm;
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults, const PoseSource& poses,
+                  const std::function<void(const PoseOutcome&)>& sink, const SweepOptions& options) {
+  if (scenario.state.manipulator_force.size() == 0) {
+    throw std::invalid_argument(
+        "manipulator.torque: a sweep needs manipulator.force (the torques are J_task^T F at each pose)");
+  }
+  const std::size_t total = poses.count;
+  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, threads);
+  if (static_cast<std::size_t>(threads) > std::max<std::size_t>(total, 1)) threads = static_cast<int>(std::max<std::size_t>(total, 1));
+  const auto stopped = [&] { return options.stop != nullptr && options.stop->load(std::memory_order_relaxed); };
+  // One Solver per thread (constructed here, so a bad task throws before any work).
+  std::vector<Solver> solvers;
+  solvers.reserve(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) solvers.emplace_back(scenario.chain, scenario.task, scenario.options);
+
+  if (threads == 1) {
+    Cooperation state = scenario.state;
+    Result result;
+    PoseOutcome out;
+    JointVector q;
+    std::size_t done = 0;
+    for (; done < total && !stopped(); ++done) {
+      poses.fill(done, q, out.q_out);
+      state.q = q;
+      out.index = done;
+      solve_pose(solvers[0], state, faults, scenario.strategies, result, out);
+      sink(out);
+      if (options.progress) options.progress(done + 1, total);
+    }
+    return done;
+  }
+
+  // Workers take the next index, wait while it is a window ahead of the sink, and leave the
+  // outcome in its ring slot; this thread hands the slots to the sink in order.
+  const std::size_t window = static_cast<std::size_t>(threads) * 64;
+  std::vector<PoseOutcome> ring(window);
+  std::vector<char> ready(window, 0);
+  std::mutex mutex;
+  std::condition_variable slot_free, slot_ready;
+  std::size_t next = 0;      // next index to hand out
+  std::size_t emitted = 0;   // poses given to the sink
+  bool quit = false;
+  std::vector<std::thread> workers;
+  workers.reserve(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) {
+    workers.emplace_back([&, t] {
+      Solver& solver = solvers[static_cast<std::size_t>(t)];
+      Cooperation state = scenario.state;
+      Result result;
+      JointVector q;
+      while (true) {
+        std::size_t index = 0;
+        {
+          std::unique_lock lock(mutex);
+          slot_free.wait(lock, [&] { return quit || next >= total || next < emitted + window; });
+          if (quit || next >= total) return;
+          index = next++;
+        }
+        if (stopped()) {
+          std::lock_guard lock(mutex);
+          quit = true;
+          slot_ready.notify_all();
+          slot_free.notify_all();
+          return;
+        }
+        PoseOutcome& out = ring[index % window];
+        poses.fill(index, q, out.q_out);
+        state.q = q;
+        out.index = index;
+        solve_pose(solver, state, faults, scenario.strategies, result, out);
+        {
+          std::lock_guard lock(mutex);
+          ready[index % window] = 1;
+        }
+        slot_ready.notify_one();
+      }
+    });
+  }
+  std::exception_ptr error;
+  try {
+    while (emitted < total) {
+      {
+        std::unique_lock lock(mutex);
+        slot_ready.wait(lock, [&] { return quit || ready[emitted % window] != 0; });
+        if (ready[emitted % window] == 0) break;  // stopped
+      }
+      // The slot is this thread's until it is marked free again.
+      sink(ring[emitted % window]);
+      {
+        std::lock_guard lock(mutex);
+        ready[emitted % window] = 0;
+        ++emitted;
+      }
+      slot_free.notify_all();
+      if (options.progress) options.progress(emitted, total);
+      if (stopped()) break;
+    }
+  } catch (...) {
+    error = std::current_exception();
+  }
+  {
+    std::lock_guard lock(mutex);
+    quit = true;
+  }
+  slot_free.notify_all();
+  for (std::thread& w : workers) w.join();
+  if (error) std::rethrow_exception(error);
+  return emitted;
+}
+
+}  // namespace ftforce::analysis
