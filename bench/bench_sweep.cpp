@@ -1,0 +1,114 @@
+// bench/bench_sweep.cpp — analysis::sweep over the benchmark's random states: poses per
+// second with one and two threads, and the cost per solve inside a sweep (compare with
+// solve/<case>/ftforce's median_ns / solves_per_iter; BENCHMARKS.md).
+//   sweep/panda_all_single/threads:T  Panda 6-D wrench, every single fault, the three strategies
+//   sweep/iiwa14_pairs/threads:T      iiwa14 forces, every pair locked, optimal
+// The poses are the case's 1024 states' q; the forces are those of its first state (a sweep
+// holds the scenario's forces fixed), so some poses may have no answer, as in a real sweep.
+//   sweep/<case>/plain_loop           the same inputs through one Solver in a plain loop
+#include "cases.hpp"
+
+#include "ftforce/analysis.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ftforce {
+namespace {
+
+Scenario scenario_of(const bench::Case& c) {
+  Scenario s{.source = c.name,
+             .robot = {},
+             .chain = c.chain,
+             .angle_unit = AngleUnit::Radian,
+             .task = resolve_task(c.chain, c.task),
+             .state = c.states.front(),
+             .options = c.options,
+             .faults = {},
+             .all_single_faults = false,
+             .faults_up_to = 0,
+             .strategies = {},
+             .warnings = {}};
+  for (const bench::Call& call : c.calls) {
+    if (std::find(s.faults.begin(), s.faults.end(), call.faults) == s.faults.end()) s.faults.push_back(call.faults);
+    if (std::find(s.strategies.begin(), s.strategies.end(), call.strategy) == s.strategies.end()) {
+      s.strategies.push_back(call.strategy);
+    }
+  }
+  return s;
+}
+
+void bench_sweep(benchmark::State& st, const bench::Case* c, int threads) {
+  const Scenario s = scenario_of(*c);
+  analysis::PoseSource poses;
+  poses.count = c->states.size();
+  poses.fill = [c](std::size_t index, JointVector& q, JointVector& q_out) {
+    q = c->states[index].q;
+    q_out = q;
+  };
+  analysis::SweepOptions options;
+  options.threads = threads;
+  std::size_t answered = 0;
+  for (auto _ : st) {
+    analysis::sweep(s, s.faults, poses, [&](const analysis::PoseOutcome& p) { answered += p.status >= Status::Ok; },
+                    options);
+  }
+  const double pose_count = static_cast<double>(poses.count) * static_cast<double>(st.iterations());
+  const double solves = static_cast<double>(s.faults.size() * s.strategies.size());
+  st.counters["poses_per_s"] = benchmark::Counter(pose_count, benchmark::Counter::kIsRate);
+  // Wall time per solve, all threads together: (time / poses) / solves per pose.
+  st.counters["ns_per_solve"] =
+      benchmark::Counter(pose_count * solves * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  st.counters["solves_per_pose"] = solves;
+  st.counters["answered_fraction"] = pose_count > 0 ? static_cast<double>(answered) / pose_count : 0.0;
+}
+
+// The same poses and forces through one Solver in a plain loop, no sweep machinery: the
+// reference of the "cost per solve inside a sweep" target on identical inputs.
+void bench_plain(benchmark::State& st, const bench::Case* c) {
+  const Scenario s = scenario_of(*c);
+  auto solver = std::make_unique<Solver>(s.chain, s.task, s.options);
+  auto result = std::make_unique<Result>();
+  Cooperation state = s.state;
+  for (auto _ : st) {
+    for (const Cooperation& pose : c->states) {
+      state.q = pose.q;
+      if (solver->set_state(state) < Status::Ok) continue;
+      for (const FaultSet& f : s.faults) {
+        for (Strategy k : s.strategies) {
+          solver->solve(f, k, *result);
+          benchmark::DoNotOptimize(result->final_jump_norm);
+        }
+      }
+    }
+  }
+  const double pose_count = static_cast<double>(c->states.size()) * static_cast<double>(st.iterations());
+  const double solves = static_cast<double>(s.faults.size() * s.strategies.size());
+  st.counters["poses_per_s"] = benchmark::Counter(pose_count, benchmark::Counter::kIsRate);
+  st.counters["ns_per_solve"] =
+      benchmark::Counter(pose_count * solves * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+const bool registered = [] {
+  for (const char* name : {"panda_all_single", "iiwa14_pairs"}) {
+    const bench::Case* c = new bench::Case(bench::make_case(name));  // lives for the process
+    for (int threads : {1, 2}) {
+      const std::string label = std::string("sweep/") + name + "/threads:" + std::to_string(threads);
+      benchmark::RegisterBenchmark(label.c_str(), [c, threads](benchmark::State& st) { bench_sweep(st, c, threads); })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+    const std::string plain = std::string("sweep/") + name + "/plain_loop";
+    benchmark::RegisterBenchmark(plain.c_str(), [c](benchmark::State& st) { bench_plain(st, c); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace ftforce
