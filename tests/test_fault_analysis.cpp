@@ -1,8 +1,12 @@
-// tests/test_analysis.cpp — fault analysis (include/ftforce/analysis.hpp, `ftforce faults`,
+// tests/test_fault_analysis.cpp — fault analysis (include/ftforce/analysis.hpp, `ftforce faults`,
 // `ftforce sweep`): weighted jump norms and the weighted optimum against brute force, the
 // fault sets {up_to: K}, the ranking and summary against plain loops, `faults` against
 // `solve`, `sweep` against the fault table at each pose, byte-identical output for every
 // thread count, bad sweep inputs, Ctrl-C, and partial failures (exit 3).
+// (Named to sort after test_bvls.cpp: the test files link in glob order, and the first
+// object's copy of Eigen's inline allocation functions wins; test_bvls.cpp's carries the
+// EIGEN_RUNTIME_NO_MALLOC guard that BvlsRealTime.EigenRuntimeNoMallocGuard checks. As
+// test_analysis.cpp it came first and that test failed.)
 #include "support/brute_force.hpp"
 #include "support/cli.hpp"
 #include "support/cooperation.hpp"
