@@ -478,6 +478,14 @@ TEST(SweepCli, OutputIsByteIdenticalForEveryThreadCount) {
       }
     }
     ASSERT_FALSE(first.empty());
+    // --progress: the bar on stderr (poses done, rate), the same bytes on stdout.
+    std::vector<std::string> args = {"sweep", scenario.string(), "--threads", "2", "--progress"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::CliRun shown = test::run_cli(args);
+    ASSERT_EQ(shown.status, 0) << shown.err;
+    EXPECT_EQ(shown.out, first);
+    EXPECT_NE(shown.err.find(" poses, "), std::string::npos) << shown.err;
+    EXPECT_NE(shown.err.find("poses/s"), std::string::npos) << shown.err;
   }
   // The grid's rows: values as the grid gives them, the last joint fastest.
   const test::CliRun grid = test::run_cli({"sweep", scenario.string(), "--grid", "2:0:10:2,3:5:6:2"});
