@@ -318,7 +318,10 @@ std::string exact_number(double value) {
 
 std::string locked_label(const FaultSet& faults) {
   std::string text;
-  for (int j : faults.joints()) text += (text.empty() ? "" : "+") + std::to_string(j + 1);
+  for (int j : faults.joints()) {
+    if (!text.empty()) text += '+';
+    text += std::to_string(j + 1);
+  }
   return text;
 }
 
@@ -494,13 +497,18 @@ std::string to_ranking_table(const Report& r) {
   for (const FaultReport& f : r.faults) locked_width = std::max(locked_width, locked_label(f.faults).size());
   constexpr int kNumber = 14;
   constexpr int kStatus = 25;
-  out << std::left << std::setw(static_cast<int>(locked_width) + 2) << "locked" << std::right << std::setw(kNumber)
-      << "|dF0|";
-  for (Strategy k : strategies) {
-    out << "  " << std::setw(kNumber) << (std::string(to_string(k)) + " |dF|") << " " << std::left
-        << std::setw(kStatus) << "status" << std::right;
+  {
+    std::ostringstream header;
+    header << std::left << std::setw(static_cast<int>(locked_width) + 2) << "locked" << std::right
+           << std::setw(kNumber) << "|dF0|";
+    for (Strategy k : strategies) {
+      header << "  " << std::setw(kNumber) << (std::string(to_string(k)) + " |dF|") << " " << std::left
+             << std::setw(kStatus) << "status" << std::right;
+    }
+    std::string text = header.str();
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    out << text << "\n";
   }
-  out << "\n";
   for (const FaultReport& f : r.faults) {
     std::ostringstream line;
     const bool state_ok = r.status >= Status::Ok;

@@ -429,10 +429,10 @@ int run_sweep(const SweepCliOptions& o) {
     cells.emplace_back(std::string(to_string(p.status)));
     cells.emplace_back(static_cast<long long>(summary.fault_sets));
     cells.push_back(summary.has_worst_jump ? Cell(summary.worst_jump_at_fault) : Cell());
-    cells.push_back(summary.has_worst_jump ? Cell(report::locked_label(summary.worst_jump_locked)) : Cell(std::string{}));
+    cells.push_back(summary.has_worst_jump ? Cell(report::locked_label(summary.worst_jump_locked)) : Cell());
     for (const report::StrategySummary& k : summary.strategies) {
       cells.push_back(k.has_worst ? Cell(k.worst_final_jump) : Cell());
-      cells.push_back(k.has_worst ? Cell(report::locked_label(k.worst)) : Cell(std::string{}));
+      cells.push_back(k.has_worst ? Cell(report::locked_label(k.worst)) : Cell());
       cells.emplace_back(static_cast<long long>(k.recoverable));
       cells.emplace_back(static_cast<long long>(k.failed));
     }
