@@ -4,6 +4,7 @@
 // expected shape), builds C++ values and copies results into numpy arrays.
 // Joints are 0-based here as in the C++ API; solve_scenario's JSON is 1-based, as the CLI's.
 #include "ftforce/ftforce.hpp"
+#include "ftforce/analysis.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/urdf.hpp"
@@ -675,7 +676,6 @@ PYBIND11_MODULE(_core, m) {
   m.attr("MAX_TASK") = kMaxTask;
 
   py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
-  py::register_exception<report::SolveError>(m, "SolveError", PyExc_ValueError);
 
   // Status as a Python enum.IntEnum (compares with ints: `result.status < 0`), values as C++.
   {
@@ -974,10 +974,11 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "solve_scenario",
       [](const Scenario& s) {
-        const std::string text = report::to_json(report::run(s));
+        const std::string text = report::to_json(analysis::run(s));
         return py::module_::import("json").attr("loads")(text);
       },
       py::arg("scenario"),
       "Run a scenario as `ftforce solve --format json` does and return that JSON document as a dict (1-based "
-      "joints, infinite limits as None). SolveError (a ValueError) when a status is < 0, with the CLI's message.");
+      "joints, infinite limits as None). The document is complete even where some answers failed: each "
+      "result, and the state before the fault, carries its own status and message, as in the CLI.");
 }

@@ -3,12 +3,17 @@
 // and prints the results (formats: docs/scenario-format.md).
 //
 // Errors (one line on stderr, nothing on stdout, no --output file, exit 2, via main's error
-// contract): a scenario that does not parse or validate ("file:line: key: problem"), and a
-// Solver Status < 0 ("file: infeasible_before_fault: the pre-fault torque of joint 2 ...").
-// A degraded answer (a force jump remains) is a valid answer: exit 0. With --strict (or
-// on_unreachable: error in the file) a manipulator.force the arm cannot make is an error.
+// contract): a scenario that does not parse or validate ("file:line: key: problem"); a state
+// whose numbers overflow, naming the largest number of the file; and with --strict (or
+// on_unreachable: error in the file) a manipulator.force the arm cannot make.
+// A Solver Status < 0 (e.g. "infeasible_before_fault: the pre-fault torque of joint 2 ...")
+// is not an error of the input: the document is complete, that result carries its status
+// and message, and the exit status is 3. A degraded answer (a force jump remains) is a
+// valid answer: exit 0.
+#include "cli_analysis.hpp"
 #include "cli_common.hpp"
 
+#include "ftforce/analysis.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 
@@ -25,20 +30,6 @@ struct SolveOptions {
   std::string output;
   bool strict = false;
 };
-
-// Runs the scenario; a state that overflows (finite numbers whose products are not) is
-// blamed on the largest number in the file, with its key and line.
-report::Report run_naming_overflow(const Scenario& scenario) {
-  try {
-    return report::run(scenario);
-  } catch (const report::SolveError& e) {
-    if (e.status() != Status::InvalidInput || scenario.largest.key.empty()) throw;
-    throw ScenarioError(scenario.source, scenario.largest.line, scenario.largest.key,
-                        scenario.largest.text +
-                            " is so large that the forces or torques computed from it overflow a double (it is "
-                            "the largest number in the file; scale the problem down)");
-  }
-}
 
 std::string render(const report::Report& report, const std::string& format) {
   if (format == "json") return report::to_json(report);
@@ -65,18 +56,12 @@ void register_solve(CLI::App& app, CommandRunner& run) {
                 "(as on_unreachable: error in the file)");
   run.add(sub, [options] {
     const Scenario scenario = load_scenario_file(options->scenario);
-    const report::Report result = run_naming_overflow(scenario);
-    if ((options->strict || scenario.unreachable_is_error) && result.force_unreachable) {
-      const std::string problem = report::unreachable_force_problem(result);
-      throw ScenarioError(scenario.source, scenario.manipulator_force_line, "manipulator.force",
-                          problem.substr(problem.find(": ") + 2) +
-                              (options->strict ? " (--strict)" : " (on_unreachable: error)"));
-    }
+    const report::Report result = run_scenario(scenario, options->strict);
     const std::string text = render(result, options->format);
     // Only once the whole answer exists: warnings (stderr), then the output.
     for (const std::string& warning : result.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     write_output(options->output, text);
-    return kExitOk;
+    return report_failures(result);
   });
 }
 

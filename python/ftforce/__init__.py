@@ -26,7 +26,6 @@ from ._core import (  # noqa: F401  (re-exported API)
     Result,
     Scenario,
     ScenarioError,
-    SolveError,
     Solver,
     Status,
     __version__,
@@ -39,7 +38,7 @@ from ._core import (  # noqa: F401  (re-exported API)
 )
 
 __all__ = [
-    "MAX_DOF", "MAX_TASK", "Chain", "Result", "Scenario", "ScenarioError", "SolveError", "Solver",
+    "MAX_DOF", "MAX_TASK", "Chain", "Result", "Scenario", "ScenarioError", "Solver",
     "Status", "__version__", "dh", "load_scenario", "load_urdf", "robot", "robot_names",
     "solve_scenario",
 ]
@@ -75,8 +74,9 @@ def solve_scenario(scenario) -> dict:
 
     Returns that JSON document as a dict, produced by the same C++ function
     (``report::to_json``): joints are **1-based** there, as in every output of the CLI, and
-    infinite limits are ``None``. Raises ``SolveError`` (a ``ValueError``) with the CLI's
-    message when a solve has no answer (status < 0).
+    infinite limits are ``None``. The document is complete even where answers failed: a
+    result with no answer (status below zero) carries its ``status`` and ``message``, and a
+    state before the fault that has none gives the top-level ``status`` and ``message``.
 
     >>> out = ftforce.solve_scenario("examples/scenarios/paper_case2.yaml")
     >>> out["faults"][0]["strategies"]["optimal"]["final_jump_norm"]

@@ -17,7 +17,6 @@ MAX_DOF: int
 MAX_TASK: int
 
 class ScenarioError(ValueError): ...
-class SolveError(ValueError): ...
 
 class Status(enum.IntEnum):
     Ok = 0

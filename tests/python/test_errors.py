@@ -176,6 +176,7 @@ def test_scenario_errors(tmp_path):
         ftforce.solve_scenario(bad)
     infeasible = tmp_path / "infeasible.yaml"
     infeasible.write_text((SCENARIOS / "paper_case2.yaml").read_text().replace("force: [5, 10, 5]", "force: [50, 10, 5]"))
-    with pytest.raises(ftforce.SolveError, match="infeasible.yaml: infeasible_before_fault") as info:
-        ftforce.solve_scenario(infeasible)
-    assert isinstance(info.value, ValueError)
+    # No answer before the fault is not an exception: the document says so, as the CLI's does.
+    out = ftforce.solve_scenario(infeasible)
+    assert out["status"] == "infeasible_before_fault" and "human" in out["message"]
+    assert all(r["status"] == "infeasible_before_fault" for r in out["faults"][0]["strategies"].values())

@@ -102,14 +102,13 @@ def test_random_states_against_scenario_and_cli(tmp_path, q, mf, hf, limit, faul
     path = tmp_path / "random.yaml"
     path.write_text(scenario_text(q, mf, hf, limit, fault))
     solver = ftforce.Solver(ftforce.robot("puma560"))
-    try:
-        ref = ftforce.solve_scenario(path)
-    except ftforce.SolveError as error:
+    ref = ftforce.solve_scenario(path)
+    if ref["status"] != "ok":
         # No answer (the human beyond its limit before the fault): the Solver says so too.
-        assert "infeasible_before_fault" in str(error)
+        assert ref["status"] == "infeasible_before_fault"
         r = solver.solve(q, manipulator_force=mf, human_force=hf, human_min=-np.array(limit),
                          human_max=limit, faults=fault, strategy="robot_first")
-        assert r.status == ftforce.Status.InfeasibleBeforeFault and r.message in str(error)
+        assert r.status == ftforce.Status.InfeasibleBeforeFault and r.message in ref["message"]
         return
     for strategy in STRATEGIES:
         r = solver.solve(q, manipulator_force=mf, human_force=hf, human_min=-np.array(limit),
