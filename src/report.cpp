@@ -27,16 +27,6 @@ std::string short_number(double value) {
   return out.str();
 }
 
-// Shortest text that reads back as the same double (CSV).
-std::string exact_number(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  if (value == 0.0) value = 0.0;  // no "-0"
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 // Fixed 4 decimals for tables; a value that rounds to zero prints without a sign.
 std::string fixed(double value) {
   if (std::isinf(value)) return "none";
@@ -394,6 +384,15 @@ std::string unreachable_force_problem(const Report& r) {
          (r.task_force_residual.size() == 1 ? " component" : " components") +
          "): the residual F - P J^T F = [" + residual + "] (norm " + short_number(r.task_force_residual.norm()) +
          ") is lost; the manipulator force used is P J^T F = [" + made + "]";
+}
+
+std::string exact_number(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  if (value == 0.0) value = 0.0;  // no "-0"
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
 }
 
 std::string locked_label(const FaultSet& faults) {

@@ -625,10 +625,14 @@ TEST(BadDaysText, NegativeZeroIsPrintedAsZero) {
   const CliRun csv = run_cli({"solve", (dir / "zero.yaml").string(), "--format", "csv"});
   EXPECT_EQ(csv.out.find(",-0,"), std::string::npos) << csv.out;
   EXPECT_EQ(csv.out.find(",-0\n"), std::string::npos) << csv.out;
-  // In a message: the human outside a [0, 0] limit.
+  // In a message: the human outside a [0, 0] limit (no answer before the fault: exit 3, the
+  // document complete, the failure named on stderr).
   text.replace(text.find("human: {force: [0, 0]"), 21, "human: {force: [3, 0]");
   write(dir / "zero.yaml", text);
-  expect_cli_error({"solve", (dir / "zero.yaml").string()}, {"outside its limit [0, 0]"});
+  const CliRun failed = run_cli({"solve", (dir / "zero.yaml").string()});
+  EXPECT_EQ(failed.status, 3) << failed.err;
+  EXPECT_NE(failed.err.find("outside its limit [0, 0]"), std::string::npos) << failed.err;
+  EXPECT_EQ(failed.err.find("-0"), std::string::npos) << failed.err;
 }
 
 TEST(BadDaysText, OneJointIsSingular) {

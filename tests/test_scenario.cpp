@@ -541,8 +541,10 @@ TEST(ScenarioCli, InfeasibleBeforeFaultExitsThreeWithTheDocumentNamingTheCompone
   EXPECT_EQ(csv.status, 3) << csv.err;
   EXPECT_TRUE(csv.out.empty());
   EXPECT_NE(csv.err.find(why), std::string::npos) << csv.err;
-  const std::string rows = test::read_file(out);
-  EXPECT_EQ(test::count_lines(rows), 1 + 3) << rows;  // the header, one row per strategy
+  const std::string text = test::read_file(out);
+  // The "# " lines of the state before the fault first, then the header and one row per strategy.
+  const std::string rows = text.substr(text.find("\nfault,") + 1);
+  EXPECT_EQ(test::count_lines(rows), 1 + 3) << text;
   EXPECT_NE(rows.find("\n2,robot_first,infeasible_before_fault,"), std::string::npos) << rows;
   const test::CliRun json = test::run_cli({"solve", scenario.string(), "--format", "json"});
   EXPECT_EQ(json.status, 3);
