@@ -327,8 +327,13 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
   }
 
   // Workers take the next index, wait while it is a window ahead of the sink, and leave the
-  // outcome in its ring slot; this thread hands the slots to the sink in order.
+  // outcome in its ring slot; this thread hands the slots to the sink in order, as many
+  // consecutive ready ones at a time as there are. Wake-ups are sent only to a thread that
+  // waits for them: a notify per pose (tens of microseconds of work) costs a third of the
+  // second core in futex calls and context switches.
   const std::size_t window = static_cast<std::size_t>(threads) * 64;
+  constexpr std::size_t kRun = 8;     // poses a worker takes at a time
+  constexpr std::size_t kBatch = 32;  // poses the sink waits for at a time (< window)
   std::vector<PoseOutcome> ring(window);
   std::vector<char> ready(window, 0);
   std::mutex mutex;
@@ -336,6 +341,11 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
   std::size_t next = 0;      // next index to hand out
   std::size_t emitted = 0;   // poses given to the sink
   bool quit = false;
+  bool sink_waiting = false;   // this thread waits for slots `emitted` and `sink_target`
+  std::size_t sink_target = 0;
+  // The sink waits for a batch of poses (the first and the last of it ready), not for each.
+  const auto sink_can_go = [&] { return quit || (ready[emitted % window] != 0 && ready[sink_target % window] != 0); };
+  int workers_waiting = 0;     // workers wait for a free slot
   std::vector<std::thread> workers;
   workers.reserve(static_cast<std::size_t>(threads));
   for (int t = 0; t < threads; ++t) {
@@ -345,49 +355,72 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
       Result result;
       JointVector q;
       while (true) {
-        std::size_t index = 0;
+        // A run of consecutive poses: neighbours on a grid or a path, whose answers the
+        // Solver's warm starts reuse.
+        std::size_t begin = 0, end = 0;
         {
           std::unique_lock lock(mutex);
-          slot_free.wait(lock, [&] { return quit || next >= total || next < emitted + window; });
+          const auto can_go = [&] { return quit || next >= total || next < emitted + window; };
+          if (!can_go()) {
+            ++workers_waiting;
+            slot_free.wait(lock, can_go);
+            --workers_waiting;
+          }
           if (quit || next >= total) return;
-          index = next++;
+          begin = next;
+          end = std::min({total, next + kRun, emitted + window});
+          next = end;
         }
-        if (stopped()) {
-          std::lock_guard lock(mutex);
-          quit = true;
-          slot_ready.notify_all();
-          slot_free.notify_all();
-          return;
+        for (std::size_t index = begin; index < end; ++index) {
+          if (stopped()) {
+            std::lock_guard lock(mutex);
+            quit = true;
+            slot_ready.notify_all();
+            slot_free.notify_all();
+            return;
+          }
+          PoseOutcome& out = ring[index % window];
+          poses.fill(index, q, out.q_out);
+          state.q = q;
+          out.index = index;
+          solve_pose(solver, state, faults, scenario.strategies, result, out);
+          bool wake = false;
+          {
+            std::lock_guard lock(mutex);
+            ready[index % window] = 1;
+            wake = sink_waiting && sink_can_go();
+          }
+          if (wake) slot_ready.notify_one();
         }
-        PoseOutcome& out = ring[index % window];
-        poses.fill(index, q, out.q_out);
-        state.q = q;
-        out.index = index;
-        solve_pose(solver, state, faults, scenario.strategies, result, out);
-        {
-          std::lock_guard lock(mutex);
-          ready[index % window] = 1;
-        }
-        slot_ready.notify_one();
       }
     });
   }
   std::exception_ptr error;
   try {
     while (emitted < total) {
+      std::size_t count = 0;  // consecutive ready slots from `emitted`
       {
         std::unique_lock lock(mutex);
-        slot_ready.wait(lock, [&] { return quit || ready[emitted % window] != 0; });
-        if (ready[emitted % window] == 0) break;  // stopped
+        sink_target = emitted + std::min<std::size_t>(kBatch, total - emitted) - 1;
+        if (!sink_can_go()) {
+          sink_waiting = true;
+          slot_ready.wait(lock, sink_can_go);
+          sink_waiting = false;
+        }
+        // At most a window: past it the ring wraps onto the slots of this very batch.
+        while (count < window && emitted + count < total && ready[(emitted + count) % window] != 0) ++count;
+        if (count == 0) break;  // stopped
       }
-      // The slot is this thread's until it is marked free again.
-      sink(ring[emitted % window]);
+      // These slots are this thread's until they are marked free again.
+      for (std::size_t k = 0; k < count; ++k) sink(ring[(emitted + k) % window]);
+      bool wake = false;
       {
         std::lock_guard lock(mutex);
-        ready[emitted % window] = 0;
-        ++emitted;
+        for (std::size_t k = 0; k < count; ++k) ready[(emitted + k) % window] = 0;
+        emitted += count;
+        wake = workers_waiting > 0;
       }
-      slot_free.notify_all();
+      if (wake) slot_free.notify_all();
       if (options.progress) options.progress(emitted, total);
       if (stopped()) break;
     }

@@ -457,6 +457,41 @@ TEST(Sweep, EveryPoseEqualsTheFaultTableRunThere) {
   }
 }
 
+// A slow sink lets the workers fill the whole ring: every pose must still reach the sink once,
+// in order, with the outcome a single thread gives (a batch of ready slots once ran past the
+// ring's end and handed poses of the previous lap to the sink again).
+TEST(Sweep, ASlowSinkStillGetsEveryPoseOnceInOrder) {
+  const Scenario s = parse(kCase2 + "faults: {up_to: 1}\n");
+  std::vector<double> lo, hi;
+  analysis::sample_ranges(s.chain, lo, hi);
+  analysis::PoseSource poses;
+  poses.count = 2000;
+  poses.fill = [&](std::size_t index, JointVector& q, JointVector& q_out) {
+    q = analysis::sample_pose(lo, hi, 7, index);
+    q_out = q;
+  };
+  std::vector<double> single;
+  analysis::SweepOptions one;
+  one.threads = 1;
+  (void)analysis::sweep(s, s.faults, poses, [&](const analysis::PoseOutcome& p) { single.push_back(p.final_jump_norm[0]); }, one);
+  for (int threads : {2, 3}) {
+    std::size_t expected = 0;
+    analysis::SweepOptions options;
+    options.threads = threads;
+    const std::size_t done = analysis::sweep(
+        s, s.faults, poses,
+        [&](const analysis::PoseOutcome& p) {
+          if (p.index % 500 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(30));
+          ASSERT_EQ(p.index, expected) << threads << " threads";
+          EXPECT_EQ(p.final_jump_norm[0], single[expected]) << "pose " << expected;
+          ++expected;
+        },
+        options);
+    EXPECT_EQ(done, poses.count);
+    EXPECT_EQ(expected, poses.count);
+  }
+}
+
 TEST(SweepCli, OutputIsByteIdenticalForEveryThreadCount) {
   const fs::path dir = test::scratch_dir("analysis_threads");
   const fs::path scenario = write(dir, "case.yaml", kCase2 + "faults: {up_to: 2}\n");
