@@ -151,6 +151,34 @@ TEST(BadDaysOutput, CharacterDevicesAreWrittenAndTheirErrorsReported) {
   EXPECT_TRUE(S_ISCHR(info.st_mode));
 }
 
+// `sweep` streams its rows through the same output as every other command: a device is
+// written in place, its errors are reported, and a symlink stays a link.
+TEST(BadDaysOutput, SweepWritesThroughTheSameOutputRules) {
+  const TempDir dir;
+  const std::vector<std::string> sweep = {"sweep", std::string(FTFORCE_SOURCE_DIR) + "/examples/scenarios/paper_case2.yaml",
+                                          "--grid", "2:40:80:3", "--threads", "2"};
+  const std::string expected = run_cli(sweep).out;
+  ASSERT_NE(expected.find("\n2,"), std::string::npos) << expected;
+  write(dir / "target.csv", "old");
+  fs::create_symlink("target.csv", dir / "link.csv");
+  const CliRun to_link = run_cli(with(sweep, {"--output", (dir / "link.csv").string()}));
+  EXPECT_EQ(to_link.status, 0) << to_link.err;
+  EXPECT_TRUE(fs::is_symlink(dir / "link.csv"));
+  EXPECT_EQ(read_file(dir / "target.csv"), expected);
+  if (::geteuid() != 0) GTEST_SKIP() << "making device nodes needs root";
+  std::string why;
+  const fs::path null_device = dir / "null", full_device = dir / "full";
+  if (!make_char_device(null_device, 1, 3, why) || !make_char_device(full_device, 1, 7, why)) GTEST_SKIP() << why;
+  EXPECT_EQ(run_cli(with(sweep, {"--output", null_device.string()})).status, 0);
+  struct stat info {};
+  ASSERT_EQ(::lstat(null_device.c_str(), &info), 0);
+  EXPECT_TRUE(S_ISCHR(info.st_mode)) << "the device was replaced by a regular file";
+  expect_cli_error(with(sweep, {"--output", full_device.string()}), {full_device.string(), std::strerror(ENOSPC)});
+  ASSERT_EQ(::lstat(full_device.c_str(), &info), 0);
+  EXPECT_TRUE(S_ISCHR(info.st_mode));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 4);  // no temporary left
+}
+
 TEST(BadDaysOutput, SymlinkIsFollowedAndItsTargetReplacedTheLinkStays) {
   const TempDir dir;
   const std::string expected = run_cli(kKinematics).out;

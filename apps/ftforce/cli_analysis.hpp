@@ -1,12 +1,11 @@
 // apps/ftforce/cli_analysis.hpp — what `solve`, `faults` and `sweep` share beyond
-// cli_common.hpp: the exit status of a document with failed answers, and a streamed,
-// atomic output for the sweep.
+// cli_common.hpp: the run of a scenario with the CLI's refusals, and the exit status of a
+// document with failed answers.
 #pragma once
 
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 
-#include <cstdio>
 #include <string>
 
 namespace ftforce::cli {
@@ -20,27 +19,5 @@ namespace ftforce::cli {
 /// kExitOk, or kExitFailed (with one line on stderr per failed answer, at most a few) when
 /// the report holds a status < 0.
 [[nodiscard]] int report_failures(const report::Report& report);
-
-/// Output written piece by piece: to standard output, or to a temporary file beside `path`
-/// renamed over it by commit(); destroying it uncommitted removes the temporary file, so an
-/// interrupted or failed run leaves no partial file. Throws std::runtime_error naming the
-/// path and the system error.
-class StreamOutput {
- public:
-  explicit StreamOutput(std::string path);
-  ~StreamOutput();
-  StreamOutput(const StreamOutput&) = delete;
-  StreamOutput& operator=(const StreamOutput&) = delete;
-  void write(const std::string& text);
-  void commit();
-  /// Removes the temporary file now (safe to call more than once).
-  void abandon() noexcept;
-
- private:
-  std::string path_;
-  std::string temporary_;
-  std::FILE* file_ = nullptr;
-  bool committed_ = false;
-};
 
 }  // namespace ftforce::cli

@@ -189,18 +189,6 @@ bool write_all(int fd, const std::string& text) {
   return true;
 }
 
-// A device, a FIFO or a socket: written as it is, never replaced by a regular file.
-void write_directly(const std::string& path, const std::string& text) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) fail_write(path, "cannot open", errno);
-  if (!write_all(fd, text)) {
-    const int error = errno;
-    ::close(fd);
-    fail_write(path, "write failed", error);
-  }
-  if (::close(fd) != 0) fail_write(path, "close failed", errno);
-}
-
 // Where a symlink chain ends (the link's target, which need not exist yet): the file to
 // replace, so that the link stays a link. Relative targets are relative to the link's folder.
 std::filesystem::path final_target(const std::string& path) {
@@ -217,62 +205,102 @@ std::filesystem::path final_target(const std::string& path) {
 }
 }  // namespace
 
-void write_output(const std::string& path, const std::string& text) {
-  if (path.empty() || path == "-") {
-    std::cout << text << std::flush;
-    if (!std::cout) throw std::runtime_error("cannot write to standard output");
-    return;
-  }
+OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+  if (path_.empty() || path_ == "-") return;  // standard output
   // What the path names, following symbolic links: anything but a regular file (or a new
   // name) is written in place; the temporary-and-rename dance would replace a device.
   struct stat info {};
-  const bool exists = ::stat(path.c_str(), &info) == 0;
+  const bool exists = ::stat(path_.c_str(), &info) == 0;
   if (exists && S_ISDIR(info.st_mode)) {
-    throw std::runtime_error("cannot write '" + path + "': it is a directory, not a file name");
+    throw std::runtime_error("cannot write '" + path_ + "': it is a directory, not a file name");
   }
   if (exists && !S_ISREG(info.st_mode)) {
-    write_directly(path, text);
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+    if (fd_ < 0) fail_write(path_, "cannot open", errno);
     return;
   }
-  const std::filesystem::path target = final_target(path);
+  target_ = final_target(path_).string();
+  const std::filesystem::path target(target_);
   if (!target.has_filename()) {
-    throw std::runtime_error("cannot write '" + path + "': it is a directory, not a file name");
+    throw std::runtime_error("cannot write '" + path_ + "': it is a directory, not a file name");
   }
   const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
   // A name of our own in the same folder (rename is atomic only within one file system).
   // O_EXCL makes it ours; mode 0666 lets the umask decide the permissions of a new file.
-  std::string temporary;
-  int fd = -1;
-  for (int attempt = 0; fd < 0; ++attempt) {
-    temporary = (folder / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                           std::to_string(attempt)))
-                    .string();
-    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && (errno != EEXIST || attempt >= 100)) fail_write(path, "cannot create a temporary file", errno);
+  for (int attempt = 0; fd_ < 0; ++attempt) {
+    temporary_ = (folder / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                            std::to_string(attempt)))
+                     .string();
+    fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd_ < 0 && (errno != EEXIST || attempt >= 100)) {
+      const int error = errno;
+      temporary_.clear();
+      fail_write(path_, "cannot create a temporary file", error);
+    }
   }
-  const auto give_up = [&](const char* what, int error) {
-    ::close(fd);
-    ::unlink(temporary.c_str());
-    fail_write(path, what, error);
-  };
   // An existing file keeps its permissions, and its owner and group where the process may
   // set them (root, or the owner itself).
   if (exists) {
-    if (::fchmod(fd, info.st_mode & 07777) != 0) give_up("cannot keep the file's mode", errno);
-    if (::fchown(fd, info.st_uid, info.st_gid) != 0 && errno != EPERM) give_up("cannot keep the file's owner", errno);
+    if (::fchmod(fd_, info.st_mode & 07777) != 0) give_up("cannot keep the file's mode", errno);
+    if (::fchown(fd_, info.st_uid, info.st_gid) != 0 && errno != EPERM) give_up("cannot keep the file's owner", errno);
   }
-  if (!write_all(fd, text)) give_up("write failed", errno);
-  if (::fsync(fd) != 0) give_up("flush failed", errno);
-  if (::close(fd) != 0) {
-    const int error = errno;
-    ::unlink(temporary.c_str());
-    fail_write(path, "flush failed", error);
+}
+
+OutputFile::~OutputFile() { abandon(); }
+
+void OutputFile::give_up(const char* what, int error) {
+  abandon();
+  fail_write(path_, what, error);
+}
+
+void OutputFile::write(const std::string& text) {
+  if (committed_) throw std::runtime_error("cannot write '" + path_ + "': the output is closed");
+  if (fd_ < 0) {
+    std::cout << text;
+    if (!std::cout) throw std::runtime_error("cannot write to standard output");
+    return;
   }
-  if (::rename(temporary.c_str(), target.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(temporary.c_str());
-    fail_write(path, "rename failed", error);
+  if (!write_all(fd_, text)) give_up("write failed", errno);
+}
+
+void OutputFile::commit() {
+  if (fd_ < 0) {
+    std::cout << std::flush;
+    if (!std::cout) throw std::runtime_error("cannot write to standard output");
+    committed_ = true;
+    return;
   }
+  if (temporary_.empty()) {  // a device, a FIFO or a socket: its close reports late errors
+    const int fd = fd_;
+    fd_ = -1;
+    committed_ = true;
+    if (::close(fd) != 0) fail_write(path_, "close failed", errno);
+    return;
+  }
+  if (::fsync(fd_) != 0) give_up("flush failed", errno);
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) give_up("flush failed", errno);
+  if (::rename(temporary_.c_str(), target_.c_str()) != 0) give_up("rename failed", errno);
+  temporary_.clear();
+  committed_ = true;
+}
+
+void OutputFile::abandon() noexcept {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+  if (!temporary_.empty()) {
+    ::unlink(temporary_.c_str());
+    temporary_.clear();
+  }
+}
+
+void write_output(const std::string& path, const std::string& text) {
+  OutputFile out(path);
+  out.write(text);
+  out.commit();
 }
 
 std::string fixed(double value, int digits) {

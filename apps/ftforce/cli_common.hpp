@@ -96,13 +96,36 @@ void add_frame_option(CLI::App& sub, std::string& frame);
 /// Adds `--output PATH` to `sub` (absent or "-": standard output; an empty PATH is an error).
 void add_output_option(CLI::App& sub, std::string& path);
 
-/// Writes `text` to standard output when `path` is empty or "-". A regular file (new or
-/// existing, also at the end of a symbolic link, which stays a link) is written atomically:
-/// a temporary file in the same folder, flushed and synced, given the old file's mode (and
-/// owner, where permitted), then renamed over it, so a reader never sees a partial file and
-/// a failure leaves any old file untouched. A device, FIFO or socket is opened and written
-/// as it is, never replaced. Throws std::runtime_error naming the path and the system error
-/// (e.g. "No space left on device").
+/// Output written piece by piece to `path` (empty or "-": standard output). A regular file,
+/// new or existing, gets a temporary file in its folder, renamed over it by commit() (a
+/// symbolic link is followed, its target replaced, the link kept; an existing file keeps its
+/// mode, and its owner where the process may set it), so a reader never sees a partial file
+/// and a failure or an interrupt leaves the old file untouched. A device, a FIFO or a socket
+/// is written as it is, never replaced, and its write errors reported (what was written
+/// before an interrupt stays written there). Throws std::runtime_error naming the path and
+/// the system error.
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path);
+  ~OutputFile();  ///< abandon() unless committed
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  void write(const std::string& text);
+  /// Flushes, syncs and renames the temporary file over the target (closes a device).
+  void commit();
+  /// Closes and removes the temporary file now (safe to call more than once).
+  void abandon() noexcept;
+
+ private:
+  [[noreturn]] void give_up(const char* what, int error);
+  std::string path_;       // as the user gave it
+  std::string target_;     // the regular file replaced (the end of a symlink chain)
+  std::string temporary_;  // empty: writing in place (device, FIFO) or to standard output
+  int fd_ = -1;            // -1: standard output
+  bool committed_ = false;
+};
+
+/// All of `text` through one OutputFile: written whole, or not at all for a regular file.
 void write_output(const std::string& path, const std::string& text);
 
 /// `value` with `digits` decimals, for tables ("-0.000000" printed as "0.000000").

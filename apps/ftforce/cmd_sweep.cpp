@@ -218,7 +218,7 @@ struct Cell {
 
 class RowWriter {
  public:
-  RowWriter(StreamOutput& out, bool json, std::vector<std::string> columns)
+  RowWriter(OutputFile& out, bool json, std::vector<std::string> columns)
       : out_(out), json_(json), columns_(std::move(columns)) {}
   void begin() {
     std::string text;
@@ -267,7 +267,7 @@ class RowWriter {
     return {};
   }
 
-  StreamOutput& out_;
+  OutputFile& out_;
   bool json_;
   std::vector<std::string> columns_;
   std::size_t rows_ = 0;
@@ -395,7 +395,7 @@ int run_sweep(const SweepCliOptions& o) {
   }
 
   for (const std::string& warning : scenario.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
-  StreamOutput output(o.output);
+  OutputFile output(o.output);
   RowWriter writer(output, o.format == "json", columns);
   writer.begin();
   const std::size_t ns = strategies.size();
