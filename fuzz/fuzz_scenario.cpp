@@ -305,10 +305,15 @@ void run_report(const ftforce::Scenario& s, bool bounded_magnitudes) {
     const std::size_t end = csv.find('\n', start);
     FUZZ_CHECK(end != std::string::npos, "CSV ends in a newline");
     const std::string line = csv.substr(start, end - start);
+    start = end + 1;
+    // The state before the fault and the warnings come first as "# " lines (docs/scenario-format.md).
+    if (line.rfind("# ", 0) == 0) {
+      FUZZ_CHECK(rows == 0, "comment lines come before the header");
+      continue;
+    }
     FUZZ_CHECK(static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1 == columns,
                "every CSV row has every column");
     ++rows;
-    start = end + 1;
   }
   std::size_t expected = 1;
   for (const report::FaultReport& f : r.faults) expected += f.results.size();
