@@ -3,6 +3,7 @@
 // outside the repository or at one machine's folders.
 // Touches only fresh folders under the system's temporary directory.
 #include "support/cli.hpp"
+#include "support/env.hpp"
 
 #include "ftforce/bundled.hpp"
 #include "ftforce/kinematics.hpp"
@@ -33,27 +34,7 @@ using ftforce::test::scratch_dir;
 const fs::path kSource = FTFORCE_SOURCE_DIR;
 const fs::path kRobots = kSource / "robots";
 
-// Sets an environment variable for one scope (the tests of one ctest process run one at a time).
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const std::string& value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    ::setenv(name, value.c_str(), 1);
-  }
-  ~ScopedEnv() {
-    if (old_.empty()) {
-      ::unsetenv(name_);
-    } else {
-      ::setenv(name_, old_.c_str(), 1);
-    }
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  const char* name_;
-  std::string old_;
-};
+using ftforce::test::ScopedEnv;
 
 // The files of the repository a check must read: git's tracked files where the source is a
 // git checkout (as CI's clone is), else every file outside build folders.

@@ -7,6 +7,7 @@
 // definition it sees; a file before it that allocates a dynamic Eigen matrix would win and
 // disarm BvlsRealTime.EigenRuntimeNoMallocGuard.
 #include "support/cli.hpp"
+#include "support/env.hpp"
 
 #include "counting_heap.hpp"  // the counters only (the replacements live in test_bvls.cpp)
 #include "ftforce/input.hpp"
@@ -76,17 +77,7 @@ class TempDir {
 
 void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
-// Sets an environment variable for the scope (the CLI child inherits it).
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const std::string& value) : name_(name) { ::setenv(name, value.c_str(), 1); }
-  ~ScopedEnv() { ::unsetenv(name_); }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  const char* name_;
-};
+using ftforce::test::ScopedEnv;
 
 const std::vector<std::string> kKinematics = {"kinematics", "--robot", "planar3", "--q", "0.1,0.2,0.3",
                                               "--format", "json"};
