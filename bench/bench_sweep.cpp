@@ -1,11 +1,13 @@
 // bench/bench_sweep.cpp — analysis::sweep over the benchmark's random states: poses per
-// second with one and two threads, and the cost per solve inside a sweep (compare with
-// solve/<case>/ftforce's median_ns / solves_per_iter; BENCHMARKS.md).
+// second with one and two threads, and the cost per solve inside a sweep against the solve
+// benchmark's (solve/<case>/ftforce: median_ns / solves_per_iter; BENCHMARKS.md).
 //   sweep/panda_all_single/threads:T  Panda 6-D wrench, every single fault, the three strategies
 //   sweep/iiwa14_pairs/threads:T      iiwa14 forces, every pair locked, optimal
-// The poses are the case's 1024 states' q; the forces are those of its first state (a sweep
-// holds the scenario's forces fixed), so some poses may have no answer, as in a real sweep.
-//   sweep/<case>/plain_loop           the same inputs through one Solver in a plain loop
+// Each pose is one of the case's 1024 states, forces and all (PoseSource::fill_state): the
+// very inputs of solve/<case>/ftforce, so the two costs per solve compare like for like.
+//   sweep/<case>/held_forces          one thread, the first state's forces held at every pose,
+//                                     as `ftforce sweep` holds the scenario's (some poses then
+//                                     have no answer, as in a real sweep)
 #include "cases.hpp"
 
 #include "ftforce/analysis.hpp"
@@ -13,7 +15,6 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,8 @@ Scenario scenario_of(const bench::Case& c) {
              .all_single_faults = false,
              .faults_up_to = 0,
              .strategies = {},
-             .warnings = {}};
+             .warnings = {},
+             .largest = {}};
   for (const bench::Call& call : c.calls) {
     if (std::find(s.faults.begin(), s.faults.end(), call.faults) == s.faults.end()) s.faults.push_back(call.faults);
     if (std::find(s.strategies.begin(), s.strategies.end(), call.strategy) == s.strategies.end()) {
@@ -42,7 +44,7 @@ Scenario scenario_of(const bench::Case& c) {
   return s;
 }
 
-void bench_sweep(benchmark::State& st, const bench::Case* c, int threads) {
+void bench_sweep(benchmark::State& st, const bench::Case* c, int threads, bool own_forces) {
   const Scenario s = scenario_of(*c);
   analysis::PoseSource poses;
   poses.count = c->states.size();
@@ -50,6 +52,15 @@ void bench_sweep(benchmark::State& st, const bench::Case* c, int threads) {
     q = c->states[index].q;
     q_out = q;
   };
+  if (own_forces) {
+    poses.fill_state = [c](std::size_t index, Cooperation& state) {
+      const Cooperation& own = c->states[index];
+      state.manipulator_force = own.manipulator_force;
+      state.human_force = own.human_force;
+      state.human_min = own.human_min;
+      state.human_max = own.human_max;
+    };
+  }
   analysis::SweepOptions options;
   options.threads = threads;
   std::size_t answered = 0;
@@ -67,43 +78,18 @@ void bench_sweep(benchmark::State& st, const bench::Case* c, int threads) {
   st.counters["answered_fraction"] = pose_count > 0 ? static_cast<double>(answered) / pose_count : 0.0;
 }
 
-// The same poses and forces through one Solver in a plain loop, no sweep machinery: the
-// reference of the "cost per solve inside a sweep" target on identical inputs.
-void bench_plain(benchmark::State& st, const bench::Case* c) {
-  const Scenario s = scenario_of(*c);
-  auto solver = std::make_unique<Solver>(s.chain, s.task, s.options);
-  auto result = std::make_unique<Result>();
-  Cooperation state = s.state;
-  for (auto _ : st) {
-    for (const Cooperation& pose : c->states) {
-      state.q = pose.q;
-      if (solver->set_state(state) < Status::Ok) continue;
-      for (const FaultSet& f : s.faults) {
-        for (Strategy k : s.strategies) {
-          solver->solve(f, k, *result);
-          benchmark::DoNotOptimize(result->final_jump_norm);
-        }
-      }
-    }
-  }
-  const double pose_count = static_cast<double>(c->states.size()) * static_cast<double>(st.iterations());
-  const double solves = static_cast<double>(s.faults.size() * s.strategies.size());
-  st.counters["poses_per_s"] = benchmark::Counter(pose_count, benchmark::Counter::kIsRate);
-  st.counters["ns_per_solve"] =
-      benchmark::Counter(pose_count * solves * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
 const bool registered = [] {
   for (const char* name : {"panda_all_single", "iiwa14_pairs"}) {
     const bench::Case* c = new bench::Case(bench::make_case(name));  // lives for the process
     for (int threads : {1, 2}) {
       const std::string label = std::string("sweep/") + name + "/threads:" + std::to_string(threads);
-      benchmark::RegisterBenchmark(label.c_str(), [c, threads](benchmark::State& st) { bench_sweep(st, c, threads); })
+      benchmark::RegisterBenchmark(label.c_str(),
+                                   [c, threads](benchmark::State& st) { bench_sweep(st, c, threads, true); })
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }
-    const std::string plain = std::string("sweep/") + name + "/plain_loop";
-    benchmark::RegisterBenchmark(plain.c_str(), [c](benchmark::State& st) { bench_plain(st, c); })
+    const std::string held = std::string("sweep/") + name + "/held_forces";
+    benchmark::RegisterBenchmark(held.c_str(), [c](benchmark::State& st) { bench_sweep(st, c, 1, false); })
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }

@@ -318,6 +318,7 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
     for (; done < total && !stopped(); ++done) {
       poses.fill(done, q, out.q_out);
       state.q = q;
+      if (poses.fill_state) poses.fill_state(done, state);
       out.index = done;
       solve_pose(solvers[0], state, faults, scenario.strategies, result, out);
       sink(out);
@@ -326,90 +327,115 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
     return done;
   }
 
-  // Workers take the next index, wait while it is a window ahead of the sink, and leave the
-  // outcome in its ring slot; this thread hands the slots to the sink in order, as many
-  // consecutive ready ones at a time as there are. Wake-ups are sent only to a thread that
-  // waits for them: a notify per pose (tens of microseconds of work) costs a third of the
-  // second core in futex calls and context switches.
+  // The calling thread is a worker too: with as many threads as cores, a separate sink
+  // thread would compete with the workers for a core at every hand-over. Each thread takes
+  // a run of consecutive poses at most a window ahead of the sink and leaves the outcomes
+  // in their ring slots; between runs the calling thread hands every ready slot, in order,
+  // to the sink. Wake-ups go only to a thread that waits for them (a notify per pose costs
+  // futex calls and context switches worth a good part of a core).
   const std::size_t window = static_cast<std::size_t>(threads) * 64;
-  constexpr std::size_t kRun = 8;     // poses a worker takes at a time
-  constexpr std::size_t kBatch = 32;  // poses the sink waits for at a time (< window)
+  constexpr std::size_t kRun = 8;  // poses a thread takes at a time: grid and path neighbours,
+                                   // whose answers the Solver's warm starts reuse
   std::vector<PoseOutcome> ring(window);
   std::vector<char> ready(window, 0);
   std::mutex mutex;
   std::condition_variable slot_free, slot_ready;
-  std::size_t next = 0;      // next index to hand out
-  std::size_t emitted = 0;   // poses given to the sink
+  std::size_t next = 0;         // next index to hand out
+  std::size_t emitted = 0;      // poses given to the sink
   bool quit = false;
-  bool sink_waiting = false;   // this thread waits for slots `emitted` and `sink_target`
-  std::size_t sink_target = 0;
-  // The sink waits for a batch of poses (the first and the last of it ready), not for each.
-  const auto sink_can_go = [&] { return quit || (ready[emitted % window] != 0 && ready[sink_target % window] != 0); };
-  int workers_waiting = 0;     // workers wait for a free slot
+  bool sink_waiting = false;    // the calling thread waits for slot `emitted`
+  int workers_waiting = 0;      // workers wait for a free slot
+  const auto can_take = [&] { return next < total && next < emitted + window; };
+
+  // Takes the next run under `lock`; false when there is none to take now.
+  const auto take_run = [&](std::size_t& begin, std::size_t& end) {
+    if (quit || !can_take()) return false;
+    begin = next;
+    end = std::min({total, next + kRun, emitted + window});
+    next = end;
+    return true;
+  };
+  // Solves poses [begin, end) with `solver` (no lock held). False when stopped.
+  const auto solve_run = [&](Solver& solver, Cooperation& state, Result& result, JointVector& q, std::size_t begin,
+                             std::size_t end) {
+    for (std::size_t index = begin; index < end; ++index) {
+      if (stopped()) {
+        std::lock_guard lock(mutex);
+        quit = true;
+        slot_ready.notify_all();
+        slot_free.notify_all();
+        return false;
+      }
+      PoseOutcome& out = ring[index % window];
+      poses.fill(index, q, out.q_out);
+      state.q = q;
+      if (poses.fill_state) poses.fill_state(index, state);
+      out.index = index;
+      solve_pose(solver, state, faults, scenario.strategies, result, out);
+      bool wake = false;
+      {
+        std::lock_guard lock(mutex);
+        ready[index % window] = 1;
+        wake = sink_waiting && index == emitted;
+      }
+      if (wake) slot_ready.notify_one();
+    }
+    return true;
+  };
+
   std::vector<std::thread> workers;
-  workers.reserve(static_cast<std::size_t>(threads));
-  for (int t = 0; t < threads; ++t) {
+  workers.reserve(static_cast<std::size_t>(threads - 1));
+  for (int t = 1; t < threads; ++t) {
     workers.emplace_back([&, t] {
       Solver& solver = solvers[static_cast<std::size_t>(t)];
       Cooperation state = scenario.state;
       Result result;
       JointVector q;
       while (true) {
-        // A run of consecutive poses: neighbours on a grid or a path, whose answers the
-        // Solver's warm starts reuse.
         std::size_t begin = 0, end = 0;
         {
           std::unique_lock lock(mutex);
-          const auto can_go = [&] { return quit || next >= total || next < emitted + window; };
+          const auto can_go = [&] { return quit || next >= total || can_take(); };
           if (!can_go()) {
             ++workers_waiting;
             slot_free.wait(lock, can_go);
             --workers_waiting;
           }
-          if (quit || next >= total) return;
-          begin = next;
-          end = std::min({total, next + kRun, emitted + window});
-          next = end;
+          if (!take_run(begin, end)) return;
         }
-        for (std::size_t index = begin; index < end; ++index) {
-          if (stopped()) {
-            std::lock_guard lock(mutex);
-            quit = true;
-            slot_ready.notify_all();
-            slot_free.notify_all();
-            return;
-          }
-          PoseOutcome& out = ring[index % window];
-          poses.fill(index, q, out.q_out);
-          state.q = q;
-          out.index = index;
-          solve_pose(solver, state, faults, scenario.strategies, result, out);
-          bool wake = false;
-          {
-            std::lock_guard lock(mutex);
-            ready[index % window] = 1;
-            wake = sink_waiting && sink_can_go();
-          }
-          if (wake) slot_ready.notify_one();
-        }
+        if (!solve_run(solver, state, result, q, begin, end)) return;
       }
     });
   }
+
   std::exception_ptr error;
   try {
+    Cooperation state = scenario.state;
+    Result result;
+    JointVector q;
     while (emitted < total) {
       std::size_t count = 0;  // consecutive ready slots from `emitted`
+      std::size_t begin = 0, end = 0;
+      bool took = false;
       {
         std::unique_lock lock(mutex);
-        sink_target = emitted + std::min<std::size_t>(kBatch, total - emitted) - 1;
-        if (!sink_can_go()) {
-          sink_waiting = true;
-          slot_ready.wait(lock, sink_can_go);
-          sink_waiting = false;
-        }
-        // At most a window: past it the ring wraps onto the slots of this very batch.
         while (count < window && emitted + count < total && ready[(emitted + count) % window] != 0) ++count;
-        if (count == 0) break;  // stopped
+        if (count == 0 && !quit) {
+          took = take_run(begin, end);
+          if (!took) {
+            // Every pose up to the window is being solved by a worker: wait for the next one.
+            const auto can_go = [&] { return quit || ready[emitted % window] != 0; };
+            sink_waiting = true;
+            slot_ready.wait(lock, can_go);
+            sink_waiting = false;
+            continue;
+          }
+        }
+        if (count == 0 && !took) break;  // stopped
+      }
+      if (took) {
+        if (!solve_run(solvers[0], state, result, q, begin, end)) break;
+        continue;
       }
       // These slots are this thread's until they are marked free again.
       for (std::size_t k = 0; k < count; ++k) sink(ring[(emitted + k) % window]);

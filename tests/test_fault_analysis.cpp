@@ -457,6 +457,68 @@ TEST(Sweep, EveryPoseEqualsTheFaultTableRunThere) {
   }
 }
 
+// Forces that change from pose to pose (PoseSource::fill_state): each outcome is the fault
+// table run at that pose with that pose's forces, for every thread count.
+TEST(Sweep, PerPoseForcesEqualTheFaultTableRunWithThem) {
+  const Scenario s = parse(kCase2 + "faults: {up_to: 2}\n");
+  std::vector<double> lo, hi;
+  analysis::sample_ranges(s.chain, lo, hi);
+  analysis::PoseSource poses;
+  poses.count = 300;
+  poses.fill = [&](std::size_t index, JointVector& q, JointVector& q_out) {
+    q = analysis::sample_pose(lo, hi, 11, index);
+    q_out = q;
+  };
+  // A force of its own per pose, the human's limits around it (some poses infeasible).
+  poses.fill_state = [&](std::size_t index, Cooperation& state) {
+    const double k = static_cast<double>(index % 17);
+    for (Eigen::Index i = 0; i < state.manipulator_force.size(); ++i) {
+      state.manipulator_force[i] = s.state.manipulator_force[i] * (0.5 + 0.1 * k) + 3.0 * static_cast<double>(i);
+      state.human_force[i] = s.state.human_force[i] - k;
+      state.human_max[i] = s.state.human_max[i] + 2.0 * k;
+    }
+  };
+  const auto expected_at = [&](std::size_t index) {
+    Scenario at = s;
+    JointVector q_out;
+    poses.fill(index, at.state.q, q_out);
+    poses.fill_state(index, at.state);
+    return analysis::run(at);
+  };
+  for (int threads : {1, 2, 3}) {
+    std::size_t expected = 0, differ_from_scenario = 0;
+    analysis::SweepOptions options;
+    options.threads = threads;
+    const std::size_t done = analysis::sweep(
+        s, s.faults, poses,
+        [&](const analysis::PoseOutcome& p) {
+          ASSERT_EQ(p.index, expected++);
+          const report::Report r = expected_at(p.index);
+          ASSERT_EQ(p.status, r.status);
+          const std::size_t ns = s.strategies.size();
+          for (std::size_t f = 0; f < r.faults.size(); ++f) {
+            EXPECT_EQ(p.jump_at_fault_norm[f], r.faults[f].results[0].jump_at_fault_norm);
+            for (std::size_t k = 0; k < ns; ++k) {
+              EXPECT_EQ(p.statuses[f * ns + k], r.faults[f].results[k].status) << "pose " << p.index;
+              EXPECT_EQ(p.final_jump_norm[f * ns + k], r.faults[f].results[k].final_jump_norm) << "pose " << p.index;
+            }
+          }
+          // The hook was used: the answer differs from the scenario's own forces at the pose.
+          Scenario plain = s;
+          JointVector q_out;
+          poses.fill(p.index, plain.state.q, q_out);
+          const report::Report without = analysis::run(plain);
+          if (without.status >= Status::Ok && r.status >= Status::Ok &&
+              without.faults[0].results[0].jump_at_fault_norm != r.faults[0].results[0].jump_at_fault_norm) {
+            ++differ_from_scenario;
+          }
+        },
+        options);
+    EXPECT_EQ(done, poses.count);
+    EXPECT_GT(differ_from_scenario, poses.count / 2) << threads << " threads";
+  }
+}
+
 // A slow sink lets the workers fill the whole ring: every pose must still reach the sink once,
 // in order, with the outcome a single thread gives (a batch of ready slots once ran past the
 // ring's end and handed poses of the previous lap to the sink again).

@@ -83,6 +83,11 @@ void sample_ranges(const Chain& chain, std::vector<double>& lo, std::vector<doub
 struct PoseSource {
   std::size_t count = 0;
   std::function<void(std::size_t index, JointVector& q, JointVector& q_out)> fill;
+  /// Optional: the rest of pose `index`'s state, for sweeps whose forces change from pose to
+  /// pose (a recorded task). Called after `fill` with the scenario's state at q; it may set
+  /// the manipulator and human forces and the human limits (not q). Also called from several
+  /// threads at once.
+  std::function<void(std::size_t index, Cooperation& state)> fill_state;
 };
 
 /// The fault table at one pose: per fault set ||W dF0|| and per (fault set, strategy) the
