@@ -63,6 +63,7 @@ add_library(ftforce
   src/input.cpp
   src/number.cpp
   src/analysis.cpp
+  src/sweep.cpp
 )
 add_library(ftforce::ftforce ALIAS ftforce)
 target_link_libraries(ftforce PRIVATE urdfdom::urdfdom_model)
@@ -136,7 +137,10 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # What the Python module imports is not linked, so dpkg-shlibdeps cannot see it: named here.
 if(FTFORCE_BUILD_PYTHON)
   set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy")
-  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib")
+  # ftforce.plot draws with matplotlib, ftforce.sweep returns pandas DataFrames, and
+  # ftforce.distributed runs sweeps on a Dask cluster: imported only when used.
+  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, python3-pandas")
+  set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-distributed")
 endif()
 set(CPACK_OUTPUT_FILE_PREFIX ${CMAKE_CURRENT_BINARY_DIR})
 include(CPack)

@@ -1,0 +1,404 @@
+// sweep.cpp — a sweep's poses and rows (see sweep.hpp). Moved here from the CLI so that
+// `ftforce sweep`, `ftforce.sweep` and the Dask chunks read the same options the same way and
+// write the same bytes.
+#include "ftforce/sweep.hpp"
+
+#include "ftforce/number.hpp"
+#include "ftforce/report.hpp"
+#include "ftforce/solver.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace ftforce::sweep {
+namespace {
+
+[[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
+
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  const auto last = text.find_last_not_of(" \t\r");
+  return text.substr(first, last - first + 1);
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t at = text.find(separator, start);
+    parts.push_back(text.substr(start, at == std::string::npos ? std::string::npos : at - start));
+    if (at == std::string::npos) return parts;
+    start = at + 1;
+  }
+}
+
+// A finite number (the scenario files' reader, ftforce/number.hpp), or "<where> '<token>' <problem>".
+double parse_number(const std::string& raw, const std::string& where) {
+  const std::string token = trim(raw);
+  if (token.empty()) bad(where + " is empty");
+  const NumberText read = read_number(token);
+  if (!read.ok) bad(where + " '" + token + "' " + read.problem);
+  if (!std::isfinite(read.value)) bad(where + " '" + token + "' is not a finite number");
+  return read.value;
+}
+
+// A whole number in [lo, hi] (up to 2^64 - 1, beyond a double's exact integers: its own reader).
+std::uint64_t parse_whole(const std::string& raw, const std::string& where, std::uint64_t lo, std::uint64_t hi) {
+  const std::string token = trim(raw);
+  std::uint64_t value = 0;
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (token.empty() || ec != std::errc() || ptr != token.data() + token.size() || value < lo || value > hi) {
+    bad(where + " '" + token + "' is not a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+  }
+  return value;
+}
+
+double unit_factor(const Scenario& s, int joint) {
+  return s.angle_unit == AngleUnit::Degree && s.chain.joint(joint).type == JointType::Revolute
+             ? std::numbers::pi / 180.0
+             : 1.0;
+}
+
+}  // namespace
+
+void check_spec(const PoseSpec& spec) {
+  const bool has_path = !spec.path.empty() || spec.has_path_text;
+  const int given = (spec.grid.empty() ? 0 : 1) + (spec.samples.empty() ? 0 : 1) + (has_path ? 1 : 0);
+  if (given != 1) bad("give exactly one of --grid, --samples, --path");
+  if (!spec.seed.empty() && spec.samples.empty()) bad("--seed needs --samples");
+}
+
+std::vector<analysis::GridAxis> parse_grid(const std::string& text, const Chain& chain) {
+  std::vector<analysis::GridAxis> axes;
+  const std::vector<std::string> entries = split(text, ',');
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    const std::string where = "--grid entry " + std::to_string(e + 1);
+    const std::vector<std::string> fields = split(trim(entries[e]), ':');
+    if (fields.size() != 4) bad(where + " '" + trim(entries[e]) + "' is not J:FROM:TO:COUNT");
+    analysis::GridAxis axis;
+    axis.joint = static_cast<int>(parse_whole(fields[0], where + " joint", 1, static_cast<std::uint64_t>(chain.dof()))) - 1;
+    axis.from = parse_number(fields[1], where + " FROM");
+    axis.to = parse_number(fields[2], where + " TO");
+    axis.count = static_cast<int>(parse_whole(fields[3], where + " COUNT", 1, 1000000000));
+    axes.push_back(axis);
+  }
+  try {
+    (void)analysis::grid_size(chain, axes);
+  } catch (const std::invalid_argument& e) {
+    bad(std::string("--grid: ") + e.what());
+  }
+  return axes;
+}
+
+PathRows parse_path(std::istream& in, const std::string& name, int dof) {
+  PathRows rows;
+  std::string line;
+  int line_number = 0;
+  bool header = false;
+  std::size_t width = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string where = "--path " + name + ":" + std::to_string(line_number);
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> cells = split(line, ',');
+    if (!header) {
+      std::vector<std::string> names;
+      for (const std::string& c : cells) names.push_back(trim(c));
+      rows.has_t = !names.empty() && names[0] == "t";
+      std::string expected = rows.has_t ? "t," : "";
+      for (int j = 1; j <= dof; ++j) expected += (j > 1 ? ",q" : "q") + std::to_string(j);
+      std::string got;
+      for (std::size_t i = 0; i < names.size(); ++i) got += (i ? "," : "") + names[i];
+      if (got != expected) {
+        bad(where + ": the header must be '" + expected + "' (optionally with a first column t), got '" + got + "'");
+      }
+      width = names.size();
+      header = true;
+      continue;
+    }
+    if (cells.size() != width) {
+      bad(where + ": " + std::to_string(cells.size()) + " values, the header has " + std::to_string(width));
+    }
+    std::vector<double> q;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const std::string column = rows.has_t && i == 0 ? "t" : "q" + std::to_string(i + (rows.has_t ? 0 : 1));
+      const double v = parse_number(cells[i], where + ": " + column);
+      if (rows.has_t && i == 0) {
+        rows.t.push_back(v);
+      } else {
+        q.push_back(v);
+      }
+    }
+    rows.q.push_back(std::move(q));
+  }
+  if (in.bad()) bad("--path '" + name + "': read error");
+  if (!header) bad("--path " + name + ": the file is empty (it needs a header q1,...,q" + std::to_string(dof) + ")");
+  if (rows.q.empty()) bad("--path " + name + ": no poses after the header");
+  return rows;
+}
+
+PathRows read_path(const std::string& file, int dof) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) bad("--path '" + file + "': cannot read the file");
+  return parse_path(in, file, dof);
+}
+
+// ---- the plan ----------------------------------------------------------------------------------
+
+Plan::Plan(const Scenario& scenario, const PoseSpec& spec, bool per_fault)
+    : scenario_(&scenario), per_fault_(per_fault) {
+  check_spec(spec);
+  if (scenario.state.manipulator_force.size() == 0) {
+    bad(scenario.source + ": manipulator.torque: a sweep needs manipulator.force (the torques are J_task^T F at each pose)");
+  }
+  const Chain& chain = scenario.chain;
+  const int n = chain.dof();
+  factor_.resize(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) factor_[static_cast<std::size_t>(j)] = unit_factor(scenario, j);
+  if (!spec.grid.empty()) {
+    kind_ = Kind::Grid;
+    axes_ = parse_grid(spec.grid, chain);
+    count_ = analysis::grid_size(chain, axes_);
+  } else if (!spec.samples.empty()) {
+    kind_ = Kind::Samples;
+    count_ = parse_whole(spec.samples, "--samples", 1, std::uint64_t{1} << 40);
+    if (!spec.seed.empty()) seed_ = parse_whole(spec.seed, "--seed", 0, UINT64_MAX);
+    try {
+      analysis::sample_ranges(chain, lo_, hi_);
+    } catch (const std::invalid_argument& e) {
+      bad(std::string("--samples: ") + e.what());
+    }
+  } else {
+    kind_ = Kind::Path;
+    if (spec.has_path_text) {
+      std::istringstream in(spec.path_text);
+      path_ = parse_path(in, spec.path, n);
+    } else {
+      path_ = read_path(spec.path, n);
+    }
+    count_ = path_.q.size();
+  }
+  {
+    // The Solver's own checks (std::invalid_argument naming the field) before any output.
+    const Solver check(scenario.chain, scenario.task, scenario.options);
+  }
+
+  const auto add = [&](std::string name, bool text) {
+    columns_.push_back(std::move(name));
+    text_.push_back(text ? 1 : 0);
+  };
+  add("pose", false);
+  if (path_.has_t) add("t", false);
+  for (int j = 1; j <= n; ++j) add("q" + std::to_string(j), false);
+  if (per_fault_) {
+    add("locked", true);
+    add("jump_at_fault_norm", false);
+    for (Strategy s : scenario.strategies) {
+      add(std::string(to_string(s)) + "_final_jump_norm", false);
+      add(std::string(to_string(s)) + "_status", true);
+    }
+  } else {
+    add("rank", false);
+    add("status", true);
+    add("fault_sets", false);
+    add("worst_jump_at_fault", false);
+    add("worst_jump_at_fault_locked", true);
+    for (Strategy s : scenario.strategies) {
+      const std::string name(to_string(s));
+      add(name + "_worst_final_jump", false);
+      add(name + "_worst_locked", true);
+      add(name + "_recoverable", false);
+      add(name + "_failed", false);
+    }
+  }
+}
+
+void Plan::fill(std::size_t index, JointVector& q, JointVector& q_out) const {
+  const Scenario& s = *scenario_;
+  const int n = s.chain.dof();
+  q_out.resize(n);
+  switch (kind_) {
+    case Kind::Grid:
+      q = s.state.q;
+      for (int j = 0; j < n; ++j) q_out[j] = q[j] * (1.0 / factor_[static_cast<std::size_t>(j)]);
+      for (std::size_t a = 0; a < axes_.size(); ++a) {
+        const int j = axes_[a].joint;
+        q_out[j] = analysis::grid_value(axes_, a, index);
+        q[j] = q_out[j] * factor_[static_cast<std::size_t>(j)];
+      }
+      return;
+    case Kind::Samples:
+      q = analysis::sample_pose(lo_, hi_, seed_, index);
+      for (int j = 0; j < n; ++j) q_out[j] = q[j] * (1.0 / factor_[static_cast<std::size_t>(j)]);
+      return;
+    case Kind::Path:
+      q.resize(n);
+      for (int j = 0; j < n; ++j) {
+        q_out[j] = path_.q[index][static_cast<std::size_t>(j)];
+        q[j] = q_out[j] * factor_[static_cast<std::size_t>(j)];
+      }
+      return;
+  }
+}
+
+std::size_t Plan::run(std::size_t begin, std::size_t end,
+                      const std::function<void(const analysis::PoseOutcome&, std::size_t index)>& sink,
+                      const analysis::SweepOptions& options) const {
+  end = std::min(end, count_);
+  begin = std::min(begin, end);
+  analysis::PoseSource poses;
+  poses.count = end - begin;
+  poses.fill = [this, begin](std::size_t index, JointVector& q, JointVector& q_out) { fill(begin + index, q, q_out); };
+  return analysis::sweep(
+      *scenario_, scenario_->faults, poses,
+      [&](const analysis::PoseOutcome& p) { sink(p, begin + p.index); }, options);
+}
+
+// ---- rows --------------------------------------------------------------------------------------
+
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// One row's cells, rendered as they are added.
+class Cells {
+ public:
+  Cells(std::string& out, bool json) : out_(out), json_(json) {}
+  void empty() { sep(); out_ += json_ ? "null" : ""; }
+  void number(double v) {
+    sep();
+    out_ += json_ && !std::isfinite(v) ? std::string("null") : report::exact_number(v);
+  }
+  void whole(long long v) { sep(); out_ += std::to_string(v); }
+  void text(const std::string& v) { sep(); out_ += json_ ? quoted(v) : v; }
+
+ private:
+  void sep() {
+    if (count_++ > 0) out_ += json_ ? ", " : ",";
+  }
+  std::string& out_;
+  bool json_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace
+
+RowWriter::RowWriter(const Plan& plan, Format format) : plan_(plan), json_(format == Format::Json) {}
+
+std::string RowWriter::begin() const {
+  const std::vector<std::string>& columns = plan_.columns();
+  std::string text;
+  if (json_) {
+    text = "{\"columns\": [";
+    for (std::size_t i = 0; i < columns.size(); ++i) text += (i ? ", " : "") + quoted(columns[i]);
+    text += "], \"rows\": [";
+  } else {
+    for (std::size_t i = 0; i < columns.size(); ++i) text += (i ? "," : "") + columns[i];
+    text += "\n";
+  }
+  return text;
+}
+
+std::string RowWriter::end() const {
+  if (!json_) return {};
+  return rows_ ? "\n]}\n" : "]}\n";
+}
+
+void RowWriter::append(const analysis::PoseOutcome& p, std::size_t index, std::string& out) {
+  const Scenario& scenario = plan_.scenario();
+  const std::vector<FaultSet>& faults = scenario.faults;
+  const std::vector<Strategy>& strategies = scenario.strategies;
+  const std::size_t ns = strategies.size();
+  const int n = scenario.chain.dof();
+  const auto open = [&] {
+    if (json_) out += rows_ ? ",\n  [" : "\n  [";
+    ++rows_;
+  };
+  const auto close = [&] { out += json_ ? "]" : "\n"; };
+  const auto lead = [&](Cells& cells) {
+    cells.whole(static_cast<long long>(index));
+    if (plan_.has_t()) cells.number(plan_.path_t(index));
+    for (int j = 0; j < n; ++j) cells.number(p.q_out[j]);
+  };
+  const bool ok = p.status >= Status::Ok;
+  if (plan_.per_fault()) {
+    for (std::size_t f = 0; f < faults.size(); ++f) {
+      open();
+      Cells cells(out, json_);
+      lead(cells);
+      cells.text(report::locked_label(faults[f]));
+      if (ok && p.statuses[f * ns] != Status::InvalidInput) {
+        cells.number(p.jump_at_fault_norm[f]);
+      } else {
+        cells.empty();
+      }
+      for (std::size_t s = 0; s < ns; ++s) {
+        const Status status = p.statuses[f * ns + s];
+        if (status >= Status::Ok) {
+          cells.number(p.final_jump_norm[f * ns + s]);
+        } else {
+          cells.empty();
+        }
+        cells.text(std::string(to_string(status)));
+      }
+      close();
+    }
+    return;
+  }
+  open();
+  Cells cells(out, json_);
+  lead(cells);
+  const report::FaultSummary summary = analysis::summarise(p, faults, strategies);
+  if (ok) {
+    cells.whole(p.rank);
+  } else {
+    cells.empty();
+  }
+  cells.text(std::string(to_string(p.status)));
+  cells.whole(summary.fault_sets);
+  if (summary.has_worst_jump) {
+    cells.number(summary.worst_jump_at_fault);
+    cells.text(report::locked_label(summary.worst_jump_locked));
+  } else {
+    cells.empty();
+    cells.empty();
+  }
+  for (const report::StrategySummary& k : summary.strategies) {
+    if (k.has_worst) {
+      cells.number(k.worst_final_jump);
+      cells.text(report::locked_label(k.worst));
+    } else {
+      cells.empty();
+      cells.empty();
+    }
+    cells.whole(k.recoverable);
+    cells.whole(k.failed);
+  }
+  close();
+}
+
+std::string run_text(const Plan& plan, std::size_t begin, std::size_t end, Format format,
+                     const analysis::SweepOptions& options) {
+  RowWriter writer(plan, format);
+  std::string text = writer.begin();
+  (void)plan.run(begin, end, [&](const analysis::PoseOutcome& p, std::size_t index) { writer.append(p, index, text); },
+                 options);
+  text += writer.end();
+  return text;
+}
+
+}  // namespace ftforce::sweep
