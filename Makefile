@@ -11,7 +11,8 @@ JOBS       ?= $(shell nproc)
 DEPS := cmake make g++ clang libclang-rt-14-dev libeigen3-dev liburdfdom-dev libyaml-cpp-dev \
         nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev \
         dpkg-dev file \
-        python3-dev pybind11-dev python3-numpy python3-pandas python3-matplotlib python3-pytest python3-hypothesis
+        python3-dev pybind11-dev python3-numpy python3-pandas python3-matplotlib python3-pytest python3-hypothesis \
+        python3-distributed
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps build run test test-fast test-sanitize test-fuzz test-package package bench clean

@@ -27,7 +27,7 @@ target_compile_options(ftforce_python PRIVATE ${FTFORCE_WARNINGS})
 target_compile_definitions(ftforce_python PRIVATE FTFORCE_VERSION="${PROJECT_VERSION}")
 
 # The pure-Python files, copied into the build tree (re-copied when they change).
-set(FTFORCE_PYTHON_FILES __init__.py plot.py _core.pyi __init__.pyi plot.pyi py.typed)
+set(FTFORCE_PYTHON_FILES __init__.py plot.py distributed.py _core.pyi __init__.pyi plot.pyi distributed.pyi py.typed)
 foreach(file IN LISTS FTFORCE_PYTHON_FILES)
   configure_file(ftforce/${file} ${FTFORCE_PYTHON_DIR}/${file} COPYONLY)
 endforeach()

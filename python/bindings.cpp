@@ -7,6 +7,7 @@
 #include "ftforce/analysis.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
+#include "ftforce/sweep.hpp"
 #include "ftforce/urdf.hpp"
 
 #include <pybind11/numpy.h>
@@ -14,6 +15,8 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -667,6 +670,96 @@ Scenario load_scenario(const std::string& path) {
 
 py::object optional_vector(const TaskVector& v) { return v.size() ? py::object(to_numpy(v)) : py::none(); }
 
+// ---- fault tables and sweeps -------------------------------------------------------------
+
+// `ftforce faults --format json`: the scenario's run, ranked worst first with its summary.
+py::object fault_table(const Scenario& scenario, py::object up_to) {
+  Scenario copy = scenario;
+  if (!up_to.is_none()) {
+    int k = 0;
+    try {
+      if (py::isinstance<py::bool_>(up_to) || py::isinstance<py::float_>(up_to)) throw py::cast_error();
+      k = py::cast<int>(up_to);
+    } catch (py::cast_error&) {
+      value_error("up_to: expected None or a whole number");
+    }
+    try {
+      copy.faults = analysis::fault_sets_up_to(copy.task.joints, k);
+    } catch (const std::invalid_argument& e) {
+      value_error(std::string("--up-to: ") + e.what());  // the CLI's message
+    }
+  }
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    report::Report result = analysis::run(copy);
+    analysis::rank_faults(result);
+    text = report::to_json(result);
+  }
+  return py::module_::import("json").attr("loads")(text);
+}
+
+sweep::PoseSpec pose_spec(const std::string& grid, const std::string& samples, const std::string& seed,
+                          const std::string& path, py::object path_text) {
+  sweep::PoseSpec spec;
+  spec.grid = grid;
+  spec.samples = samples;
+  spec.seed = seed;
+  spec.path = path;
+  if (!path_text.is_none()) {
+    spec.has_path_text = true;
+    spec.path_text = path_text.cast<std::string>();
+  }
+  return spec;
+}
+
+py::dict sweep_plan(const Scenario& scenario, const std::string& grid, const std::string& samples,
+                    const std::string& seed, const std::string& path, py::object path_text, bool per_fault) {
+  const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text), per_fault);
+  py::dict out;
+  out["size"] = plan.size();
+  out["columns"] = plan.columns();
+  py::list text;
+  for (std::size_t c = 0; c < plan.columns().size(); ++c) {
+    if (plan.text_column(c)) text.append(plan.columns()[c]);
+  }
+  out["text_columns"] = text;
+  return out;
+}
+
+// Poses [begin, end) as the CLI's CSV (or JSON) text, solved with the GIL released. Ctrl-C
+// (a pending Python signal, checked on this thread every 100 ms) stops the sweep and raises.
+std::string sweep_text(const Scenario& scenario, const std::string& grid, const std::string& samples,
+                       const std::string& seed, const std::string& path, py::object path_text, bool per_fault,
+                       std::size_t begin, py::object end_object, int threads, const std::string& format) {
+  if (format != "csv" && format != "json") value_error("format: '" + format + "' is not one of: csv, json");
+  const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text), per_fault);
+  const std::size_t end = end_object.is_none() ? plan.size() : end_object.cast<std::size_t>();
+  std::atomic<bool> stop{false};
+  bool interrupted = false;
+  auto last = std::chrono::steady_clock::now();
+  analysis::SweepOptions options;
+  options.threads = threads;
+  options.stop = &stop;
+  options.progress = [&](std::size_t, std::size_t) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < std::chrono::milliseconds(100)) return;
+    last = now;
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      stop.store(true);
+    }
+  };
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    text = sweep::run_text(plan, begin, end, format == "json" ? sweep::Format::Json : sweep::Format::Csv, options);
+  }
+  if (interrupted) throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals set
+  return text;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -968,6 +1061,27 @@ PYBIND11_MODULE(_core, m) {
            "The state before the fault as keyword arguments of Solver.solve: solver.solve(**sc.state(), faults=..., strategy=...).")
       .def("__repr__", [](const Scenario& s) { return "<ftforce.Scenario '" + s.source + "', robot '" + s.robot.name + "'>"; });
 
+  m.def(
+      "load_scenario_text",
+      [](const std::string& text, const std::string& source, const std::string& base_dir) {
+        return load_scenario_string(text, source, base_dir);
+      },
+      py::arg("text"), py::arg("source"), py::arg("base_dir") = "",
+      "Parse scenario text (what a Dask worker gets): `source` names it in messages, a relative URDF path "
+      "is resolved against `base_dir`. ScenarioError (a ValueError) names the source, line and key.");
+  m.def("fault_table", &fault_table, py::arg("scenario"), py::arg("up_to") = py::none(),
+        "The document of `ftforce faults --format json` as a dict: solve's document with faults[] ranked "
+        "worst first and a `summary`. up_to: every set of 1..K locked task joints instead of the scenario's "
+        "fault sets.");
+  m.def("_sweep_plan", &sweep_plan, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
+        py::arg("path"), py::arg("path_text"), py::arg("per_fault"),
+        "Validates a sweep (the CLI's checks and messages, as ValueError) and returns {size, columns, "
+        "text_columns}.");
+  m.def("_sweep_text", &sweep_text, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
+        py::arg("path"), py::arg("path_text"), py::arg("per_fault"), py::arg("begin") = 0,
+        py::arg("end") = py::none(), py::arg("threads") = 0, py::arg("format") = "csv",
+        "Poses [begin, end) of a sweep as the text `ftforce sweep` writes (header included, global pose "
+        "indices), solved in C++ threads (threads <= 0: the machine's cores) with the GIL released.");
   m.def("load_scenario", &load_scenario, py::arg("path"),
         "Read and validate a scenario file (docs/scenario-format.md). ScenarioError (a ValueError) names "
         "the file, line and key; FileNotFoundError for a missing file.");

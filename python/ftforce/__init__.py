@@ -13,7 +13,8 @@ Conventions (as the C++ API):
 * jumps are ``dF = F~ - F`` (after minus before);
 * a Jacobian is (6, n) with rows ``[vx vy vz wx wy wz]``, in the tool or base frame.
 
-See docs/python.md for the whole API with examples; ``ftforce.plot`` draws.
+See docs/python.md for the whole API with examples; ``ftforce.plot`` draws;
+``ftforce.distributed`` runs sweeps on a Dask cluster.
 """
 from __future__ import annotations
 
@@ -30,6 +31,7 @@ from ._core import (  # noqa: F401  (re-exported API)
     Status,
     __version__,
     dh,
+    fault_table as _fault_table,
     load_scenario as _load_scenario,
     load_urdf as _load_urdf,
     robot,
@@ -40,7 +42,7 @@ from ._core import (  # noqa: F401  (re-exported API)
 __all__ = [
     "MAX_DOF", "MAX_TASK", "Chain", "Result", "Scenario", "ScenarioError", "Solver",
     "Status", "__version__", "dh", "load_scenario", "load_urdf", "robot", "robot_names",
-    "solve_scenario",
+    "solve_scenario", "fault_table", "sweep",
 ]
 
 
@@ -84,3 +86,121 @@ def solve_scenario(scenario) -> dict:
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     return _solve_scenario(scenario)
+
+
+def fault_table(scenario, up_to=None) -> dict:
+    """Every fault set of a scenario at its pose, ranked worst first (``ftforce faults --format json``).
+
+    ``scenario`` is a ``Scenario`` or a path. ``up_to``: every set of 1..K locked task joints
+    instead of the scenario's fault sets (as ``--up-to K``). Returns the document of
+    ``solve_scenario`` (1-based joints) with ``faults[]`` sorted worst first (by the optimal
+    strategy's ``final_jump_norm`` where the scenario has it, else the first strategy's; ties
+    by ``jump_at_fault_norm``, then joint numbers) and a ``summary``: ``fault_sets``,
+    ``worst_jump_at_fault`` ``{locked, norm}`` and ``strategies``: per strategy ``recoverable``, ``degraded``,
+    ``failed``, ``worst`` ``{locked, final_jump_norm}``. The same C++ functions make the CLI's
+    document (analysis::rank_faults, report::to_json). ``ValueError`` for a bad ``up_to``.
+
+    >>> table = ftforce.fault_table("examples/scenarios/paper_case2.yaml", up_to=2)
+    >>> table["summary"]["strategies"]["optimal"]["recoverable"], table["faults"][0]["locked"]
+    """
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    return _fault_table(scenario, up_to)
+
+
+def _pose_spec(grid=None, samples=None, seed=None, path=None) -> dict:
+    """The sweep's pose options as the C++ side takes them: the CLI's texts ("" = not given).
+
+    Numbers are passed as their decimal text so that the library's reader (the CLI's) accepts
+    and refuses exactly what ``ftforce sweep`` does, with the same message.
+    """
+    def text(value, name):
+        if value is None:
+            return ""
+        if isinstance(value, bool):
+            raise ValueError(f"{name}: expected a whole number, got {value!r}")
+        if isinstance(value, str):
+            return value
+        try:
+            return str(_operator_index(value))
+        except TypeError:
+            raise ValueError(f"{name}: expected a whole number, got {value!r}") from None
+
+    if grid is not None and not isinstance(grid, str):
+        # A sequence of (joint, from, to, count) tuples, joints 1-based as in the CLI.
+        try:
+            grid = ",".join(":".join(repr(float(v)) if k in (1, 2) else str(_operator_index(v))
+                                     for k, v in enumerate(axis)) for axis in grid)
+        except (TypeError, ValueError):
+            raise ValueError("grid: expected a text 'J:FROM:TO:COUNT[,...]' or a sequence of "
+                             "(joint, from, to, count) with 1-based joints") from None
+    return {"grid": grid or "", "samples": text(samples, "samples"), "seed": text(seed, "seed"),
+            "path": "" if path is None else _os.fspath(path), "path_text": None}
+
+
+def _threads(threads) -> int:
+    if threads is None:
+        return 0
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+        raise ValueError(f"threads: expected None or a number >= 1, got {threads!r}")
+    return threads
+
+
+def _frame(text: str, plan: dict):
+    """The CLI's CSV text as a DataFrame: its columns in order, numbers read back exactly
+    (``round_trip``), the text columns (status, locked joints such as ``2+4``) as str with
+    ``""`` where the CSV cell is empty; empty numeric cells are NaN."""
+    import io
+
+    import pandas as pd
+
+    text_columns = set(plan["text_columns"])
+    numeric = [c for c in plan["columns"] if c not in text_columns]
+    return pd.read_csv(io.StringIO(text), dtype={c: str for c in text_columns}, keep_default_na=False,
+                       na_values={c: [""] for c in numeric}, float_precision="round_trip")
+
+
+def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None, per_fault=False):
+    """The scenario's fault table at many poses, as ``ftforce sweep`` (a pandas DataFrame).
+
+    Exactly one of:
+
+    * ``grid``: ``"J:FROM:TO:COUNT[,J:FROM:TO:COUNT...]"`` as the CLI's ``--grid`` (joints
+      **1-based** as in files, values in the scenario's angle unit, inclusive ends, the last
+      joint fastest), or a sequence of ``(J, FROM, TO, COUNT)``;
+    * ``samples`` (with an optional ``seed``, default 0): N poses uniform within the joint
+      limits, the same poses as ``--samples N --seed S`` on every machine;
+    * ``path``: a CSV file with the header ``q1,...,qn`` (optionally ``t`` first).
+
+    The other joints keep the scenario's q; each pose runs the scenario's fault sets and
+    strategies with the torques ``J_task^T F``. The columns and values are the CLI's CSV, row
+    for row: ``pose`` (0-based), [``t``], ``q1..qn`` (the scenario's unit), ``rank``,
+    ``status``, ``fault_sets``, ``worst_jump_at_fault``, ``worst_jump_at_fault_locked`` and per
+    strategy S ``S_worst_final_jump``, ``S_worst_locked``, ``S_recoverable``, ``S_failed``; with
+    ``per_fault=True`` one row per (pose, fault set): ``pose``, [``t``], ``q1..qn``, ``locked``,
+    ``jump_at_fault_norm``, ``S_final_jump_norm``, ``S_status``. Locked joints are text
+    (``"2+4"``, 1-based); a cell the CSV leaves empty is NaN (numbers) or ``""`` (text), so an
+    integer column with a pose without an answer (``rank``) is float.
+
+    Solved in C++ threads (``threads``: default the machine's cores; the rows do not depend
+    on it) with the GIL released; Ctrl-C stops it (``KeyboardInterrupt``). Bad options raise
+    ``ValueError`` with the CLI's message (``--grid entry 1 '2:0:1' is not J:FROM:TO:COUNT``).
+
+    >>> df = ftforce.sweep("examples/scenarios/paper_case2.yaml", grid="2:40:80:9,3:-10:30:9")
+    >>> df[["q2", "q3", "optimal_worst_final_jump"]].head()
+    """
+    from . import _core
+
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    spec = _pose_spec(grid, samples, seed, path)
+    workers = _threads(threads)
+    plan = _core._sweep_plan(scenario, per_fault=per_fault, **spec)
+    text = _core._sweep_text(scenario, per_fault=per_fault, threads=workers, **spec)
+    return _frame(text, plan)
+
+
+def _operator_index(value):
+    import operator
+
+    return operator.index(value)

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, Optional, Union
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 from ._core import (MAX_DOF as MAX_DOF, MAX_TASK as MAX_TASK, Chain as Chain, Result as Result,
                     Scenario as Scenario, ScenarioError as ScenarioError,
@@ -13,3 +13,10 @@ PathLike = Union[str, os.PathLike]
 def load_urdf(path: PathLike, base: Optional[str] = None, tip: Optional[str] = None) -> Chain: ...
 def load_scenario(path: PathLike) -> Scenario: ...
 def solve_scenario(scenario: Union[Scenario, PathLike]) -> Dict[str, Any]: ...
+
+Grid = Union[str, Sequence[Tuple[int, float, float, int]]]
+
+def fault_table(scenario: Union[Scenario, PathLike], up_to: Optional[int] = None) -> Dict[str, Any]: ...
+def sweep(scenario: Union[Scenario, PathLike], grid: Optional[Grid] = None, samples: Optional[int] = None,
+          seed: Optional[int] = None, path: Optional[PathLike] = None, threads: Optional[int] = None,
+          per_fault: bool = False) -> Any: ...  # a pandas.DataFrame

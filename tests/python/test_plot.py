@@ -81,14 +81,33 @@ def test_arm_errors():
         ftforce.plot.task_forces(solver, None)
 
 
-@pytest.mark.parametrize("script", ["01_quickstart.py", "02_paper_case2.py", "04_arm_drawing.py"])
+# The picture each example writes into the folder it is given (examples without one: none).
+EXAMPLE_PNGS = {
+    "03_fault_map.py": ["fault_map_puma560_case2.png"],
+    "04_arm_drawing.py": ["arm_puma560_case2.png"],
+    "05_distributed_sweep.py": ["sweep_profile.png"],
+}
+
+
+@pytest.mark.parametrize("script", sorted(p.name for p in EXAMPLES.glob("*.py")))
 def test_examples_run(tmp_path, script):
+    """Every example in examples/python runs from the project folder and writes its pictures
+    into a temporary folder (and nothing else there but its pictures)."""
     out = subprocess.run([sys.executable, str(EXAMPLES / script), str(tmp_path)], cwd=SOURCE_DIR,
                          capture_output=True, text=True, timeout=120, env=_env())
     assert out.returncode == 0, out.stderr
     assert out.stdout
-    if script == "04_arm_drawing.py":
-        check_png(tmp_path / "arm_puma560_case2.png")
+    pngs = EXAMPLE_PNGS.get(script, [])
+    for name in pngs:
+        check_png(tmp_path / name)
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(pngs)
+
+
+def test_every_example_is_listed():
+    names = {p.name for p in EXAMPLES.glob("*.py")}
+    assert set(EXAMPLE_PNGS) <= names
+    assert {"01_quickstart.py", "02_paper_case2.py", "03_fault_map.py", "04_arm_drawing.py",
+            "05_distributed_sweep.py"} <= names
 
 
 def _env():

@@ -1,0 +1,78 @@
+"""ftforce.distributed.sweep on a LocalCluster of 2 worker processes equals ftforce.sweep row
+for row (grid, seeded samples, a path, per fault set), for chunk sizes that do and do not
+divide the poses; bad options fail on the client with the CLI's message, before any task.
+The cluster's files (worker spaces) stay in pytest's tmp folder."""
+import os
+import sys
+
+import pytest
+
+import ftforce
+import ftforce.distributed
+from conftest import SCENARIOS
+
+CASE2 = SCENARIOS / "paper_case2.yaml"
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory):
+    distributed = pytest.importorskip("dask.distributed")
+    space = tmp_path_factory.mktemp("dask")
+    # The worker processes import ftforce from the same place as this process.
+    os.environ["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                       dashboard_address=None, local_directory=str(space))
+    client = distributed.Client(cluster)
+    yield client
+    client.close()
+    cluster.close()
+
+
+@pytest.fixture(scope="module")
+def case(tmp_path_factory):
+    path = tmp_path_factory.mktemp("case") / "case.yaml"
+    path.write_text(CASE2.read_text().replace("faults:\n  - [2]\n", "faults: {up_to: 2}\n"))
+    return path
+
+
+def test_workers_are_two_processes_that_import_ftforce(client):
+    pids = client.run(os.getpid)
+    assert len(pids) == 2 and os.getpid() not in pids.values()
+    versions = client.run(lambda: __import__("ftforce").__version__)
+    assert set(versions.values()) == {ftforce.__version__}
+
+
+@pytest.mark.parametrize("kwargs, chunk_size", [
+    (dict(grid="2:40:80:7,3:-10:30:5"), 4),      # 35 poses: 9 chunks, the last short
+    (dict(samples=300, seed=5), 100),
+    (dict(samples=301, seed=5), None),           # default chunks
+    (dict(grid="1:0:30:5", per_fault=True), 2),
+])
+def test_distributed_equals_local(client, case, kwargs, chunk_size):
+    local = ftforce.sweep(case, **kwargs)
+    remote = ftforce.distributed.sweep(client, case, chunk_size=chunk_size, **kwargs)
+    assert list(remote.columns) == list(local.columns)
+    assert remote.dtypes.tolist() == local.dtypes.tolist()
+    assert remote.equals(local)
+    poses = remote["pose"].drop_duplicates().tolist()
+    assert poses == list(range(len(poses)))  # in pose order, each once
+
+
+def test_distributed_path_is_shipped_as_text(client, case, tmp_path):
+    path = tmp_path / "path.csv"
+    path.write_text("t,q1,q2,q3,q4,q5,q6\n" + "".join(f"{k / 10},25,{50 + k},10,0,0,0\n" for k in range(12)))
+    local = ftforce.sweep(case, path=path)
+    remote = ftforce.distributed.sweep(client, ftforce.load_scenario(case), path=path, chunk_size=5, progress=True)
+    assert remote.equals(local)
+    assert list(remote["t"]) == [k / 10 for k in range(12)]
+
+
+def test_distributed_errors_before_any_task(client, case, tmp_path):
+    with pytest.raises(ValueError, match="is not J:FROM:TO:COUNT"):
+        ftforce.distributed.sweep(client, case, grid="2:0:1")
+    with pytest.raises(ValueError, match="cannot read the file"):
+        ftforce.distributed.sweep(client, case, path=tmp_path / "missing.csv")
+    with pytest.raises(ValueError, match="chunk_size"):
+        ftforce.distributed.sweep(client, case, samples=3, chunk_size=0)
+    with pytest.raises(FileNotFoundError):
+        ftforce.distributed.sweep(client, tmp_path / "missing.yaml", samples=3)
