@@ -7,14 +7,7 @@
 # so does the packaged Python module.
 set -euo pipefail
 deb=${1:?usage: check_deb.sh ftforce_VERSION_ARCH.deb}
-fail() { # The Python module in the package finds the same robot files from its own folder.
-if grep -qE ' \./usr/lib/python3/dist-packages/ftforce/_core\..*so$' <<<"$contents"; then
-  PYTHONPATH="$root/pkg/usr/lib/python3/dist-packages" PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 -c \
-    'import ftforce; assert ftforce.load_urdf("ur-noetic_ur5e.urdf").dof == 6' \
-    || fail "the packaged Python module cannot load a bundled URDF"
-  grep -q python3-numpy <<<"$depends" || fail "Depends ($depends) lacks python3-numpy for the Python module"
-fi
-echo "check_deb: FAIL: $*" >&2; exit 1; }
+fail() { echo "check_deb: FAIL: $*" >&2; exit 1; }
 
 contents=$(dpkg-deb --contents "$deb")
 for path in ./usr/bin/ftforce ./usr/include/ftforce/ftforce.hpp ./usr/share/ftforce/robots/ur-noetic_ur5e.urdf \
@@ -23,6 +16,12 @@ for path in ./usr/bin/ftforce ./usr/include/ftforce/ftforce.hpp ./usr/share/ftfo
 done
 grep -qE ' \./usr/lib/.*libftforce\.a$' <<<"$contents" || fail "$deb lacks the library"
 grep -qE ' \./usr/lib/.*cmake/ftforce/ftforceConfig\.cmake$' <<<"$contents" || fail "$deb lacks the CMake package"
+# The Python package, when the build has it: the extension and every pure-Python module.
+if grep -qE ' \./usr/lib/python3/dist-packages/ftforce/_core\..*so$' <<<"$contents"; then
+  for file in __init__.py plot.py distributed.py __init__.pyi distributed.pyi py.typed; do
+    grep -q " ./usr/lib/python3/dist-packages/ftforce/$file\$" <<<"$contents" || fail "$deb lacks the Python file ftforce/$file"
+  done
+fi
 
 depends=$(dpkg-deb --field "$deb" Depends)
 for lib in libc6 libyaml-cpp liburdfdom-model; do
@@ -43,7 +42,7 @@ grep -q "\"$root/pkg/usr/share/ftforce/robots\"" <<<"$folder" || fail "the packa
 # The Python module in the package finds the same robot files from its own folder.
 if grep -qE ' \./usr/lib/python3/dist-packages/ftforce/_core\..*so$' <<<"$contents"; then
   PYTHONPATH="$root/pkg/usr/lib/python3/dist-packages" PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 -c \
-    'import ftforce; assert ftforce.load_urdf("ur-noetic_ur5e.urdf").dof == 6' \
+    'import ftforce, ftforce.distributed; assert ftforce.load_urdf("ur-noetic_ur5e.urdf").dof == 6' \
     || fail "the packaged Python module cannot load a bundled URDF"
   grep -q python3-numpy <<<"$depends" || fail "Depends ($depends) lacks python3-numpy for the Python module"
 fi
