@@ -217,3 +217,54 @@ def test_sweep_json_text_equals_cli(case):
     whole = cli_text("sweep", case, "--grid", "2:40:80:3").splitlines()
     assert part == [whole[0], whole[2]]
     assert np.isfinite(ftforce.sweep(case, grid="2:40:80:3")["optimal_worst_final_jump"]).all()
+
+
+def test_sweep_releases_the_gil(case):
+    # While one Python thread runs a sweep, the main thread keeps running Python code: some of
+    # its clock readings fall well inside the sweep (none could, were the GIL held throughout).
+    import threading
+    import time
+
+    span = {}
+
+    def run():
+        span["start"] = time.perf_counter()
+        span["df"] = ftforce.sweep(case, samples=1000, seed=1, threads=1)
+        span["end"] = time.perf_counter()
+
+    worker = threading.Thread(target=run)
+    worker.start()
+    ticks = []
+    while worker.is_alive():
+        ticks.append(time.perf_counter())
+    worker.join()
+    assert len(span["df"]) == 1000
+    start, end = span["start"], span["end"]
+    assert [t for t in ticks if start + 0.2 * (end - start) < t < end - 0.2 * (end - start)]
+
+
+def test_ctrl_c_stops_a_sweep(case):
+    """SIGINT to a process in a long sweep: KeyboardInterrupt within seconds, not at the end."""
+    import os
+    import signal
+    import sys
+    import time
+
+    code = ("import sys, ftforce; print('started', flush=True); "
+            f"ftforce.sweep({str(case)!r}, samples=10**9, threads=2)")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True, env=env)
+    try:
+        assert child.stdout.readline().strip() == "started"
+        time.sleep(1.0)  # into the sweep
+        child.send_signal(signal.SIGINT)
+        sent = time.monotonic()
+        _, err = child.communicate(timeout=20)
+        assert time.monotonic() - sent < 10
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.communicate()
+    assert child.returncode != 0
+    assert "KeyboardInterrupt" in err
