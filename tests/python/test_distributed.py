@@ -3,7 +3,6 @@ for row (grid, seeded samples, a path, per fault set), for chunk sizes that do a
 divide the poses; bad options fail on the client with the CLI's message, before any task.
 The cluster's files (worker spaces) stay in pytest's tmp folder."""
 import os
-import sys
 
 import pytest
 
@@ -18,14 +17,24 @@ CASE2 = SCENARIOS / "paper_case2.yaml"
 def client(tmp_path_factory):
     distributed = pytest.importorskip("dask.distributed")
     space = tmp_path_factory.mktemp("dask")
-    # The worker processes import ftforce from the same place as this process.
-    os.environ["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, local_directory=str(space))
-    client = distributed.Client(cluster)
-    yield client
-    client.close()
-    cluster.close()
+    # The worker processes (spawned: a fresh interpreter each) find ftforce through the
+    # PYTHONPATH they inherit; ctest sets it, and here it names this ftforce's folder first
+    # for a run without it. Restored afterwards.
+    before = os.environ.get("PYTHONPATH")
+    package_root = os.path.dirname(os.path.dirname(os.path.abspath(ftforce.__file__)))
+    os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, before) if p)
+    try:
+        cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                           dashboard_address=None, local_directory=str(space))
+        client = distributed.Client(cluster)
+        yield client
+        client.close()
+        cluster.close()
+    finally:
+        if before is None:
+            del os.environ["PYTHONPATH"]
+        else:
+            os.environ["PYTHONPATH"] = before
 
 
 @pytest.fixture(scope="module")
