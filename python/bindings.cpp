@@ -768,7 +768,10 @@ PYBIND11_MODULE(_core, m) {
   m.attr("MAX_DOF") = kMaxDof;
   m.attr("MAX_TASK") = kMaxTask;
 
-  py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+  py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError)
+      .attr("__doc__") =
+      "A scenario file that cannot be used (a ValueError): the message is '<file>:<line>: <key path>: <problem>', "
+      "as the CLI prints it.";
 
   // Status as a Python enum.IntEnum (compares with ints: `result.status < 0`), values as C++.
   {

@@ -268,3 +268,22 @@ def test_ctrl_c_stops_a_sweep(case):
             child.communicate()
     assert child.returncode != 0
     assert "KeyboardInterrupt" in err
+
+
+def test_public_functions_have_stubs_and_docstrings():
+    """Every name ftforce and ftforce.distributed export is in their .pyi stubs and documented."""
+    import ast
+    from pathlib import Path
+
+    import ftforce.distributed
+
+    folder = Path(ftforce.__file__).parent
+    for module, stub in ((ftforce, "__init__.pyi"), (ftforce.distributed, "distributed.pyi")):
+        tree = ast.parse((folder / stub).read_text())
+        names = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+        names |= {a.asname or a.name for n in tree.body if isinstance(n, ast.ImportFrom) for a in n.names}
+        for name in module.__all__:
+            assert name in names, f"{stub} lacks {name}"
+            value = getattr(module, name)
+            if callable(value):
+                assert (value.__doc__ or "").strip(), f"{module.__name__}.{name} has no docstring"
