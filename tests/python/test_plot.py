@@ -207,3 +207,22 @@ def test_path_profile_against_t_and_pose(tmp_path):
     save(ax, tmp_path / "profile_t.png")
     with pytest.raises(ValueError, match="sweep DataFrame"):
         ftforce.plot.path_profile(df[["pose", "q1"]])
+
+
+def test_plots_of_the_real_analysis_outputs(tmp_path):
+    """fault_ranking of a real fault_table, fault_map and path_profile of real sweeps."""
+    path = tmp_path / "case.yaml"
+    path.write_text((SCENARIOS / "paper_case2.yaml").read_text().replace("faults:\n  - [2]\n", "faults: all\n"))
+    sc = ftforce.load_scenario(path)
+    table = ftforce.fault_table(sc, up_to=2)
+    ax = ftforce.plot.fault_ranking(table)
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["+".join(map(str, f["locked"])) for f in table["faults"]]
+    save(ax, tmp_path / "ranking.png")
+    df = ftforce.sweep(sc, grid="2:40:80:6,3:-10:30:5")
+    ax = ftforce.plot.fault_map(df, value="optimal_recoverable", scenario=sc)
+    save(ax, tmp_path / "map.png")
+    poses = tmp_path / "path.csv"
+    poses.write_text("t,q1,q2,q3,q4,q5,q6\n" + "".join(f"{k / 4},25,{50 + 2 * k},10,0,0,0\n" for k in range(10)))
+    ax = ftforce.plot.path_profile(ftforce.sweep(sc, path=poses))
+    assert ax.get_xlabel() == "t [s]"
+    save(ax, tmp_path / "profile.png")
