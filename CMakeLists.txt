@@ -18,6 +18,9 @@ option(FTFORCE_BUILD_BENCH "Build the benchmarks (ftforce_bench)" ON)
 option(FTFORCE_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(FTFORCE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FTFORCE_BUILD_PYTHON "Build the Python package ftforce (pybind11; python/)" ON)
+# The physics simulation of a fault (ftforce simulate, docs/simulation.md) needs MuJoCo
+# (Debian libmujoco-dev); OFF builds everything else, and `simulate` then says it is missing.
+option(FTFORCE_WITH_MUJOCO "Build the MuJoCo simulation of a fault (ftforce simulate)" ON)
 option(FTFORCE_EIGEN_NO_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC so the solve path asserts it never allocates (needs assertions: no NDEBUG)" OFF)
 
 include(GNUInstallDirs)
@@ -28,6 +31,17 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+if(FTFORCE_WITH_MUJOCO)
+  # Not find_package(mujoco): Debian's 2.2.2 config names a qhull include folder that the
+  # package does not install, and CMake rejects the imported target. The library and its
+  # header are all the simulation needs.
+  find_path(FTFORCE_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  find_library(FTFORCE_MUJOCO_LIBRARY mujoco)
+  if(NOT FTFORCE_MUJOCO_INCLUDE_DIR OR NOT FTFORCE_MUJOCO_LIBRARY)
+    message(FATAL_ERROR "FTFORCE_WITH_MUJOCO is ON but MuJoCo was not found (Debian: apt install libmujoco-dev; "
+                        "or configure with -DFTFORCE_WITH_MUJOCO=OFF)")
+  endif()
+endif()
 
 if(FTFORCE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -63,7 +77,15 @@ add_library(ftforce
   src/input.cpp
   src/number.cpp
   src/analysis.cpp
+  src/simulation_report.cpp
 )
+if(FTFORCE_WITH_MUJOCO)
+  target_sources(ftforce PRIVATE src/simulation.cpp)
+  target_include_directories(ftforce PRIVATE ${FTFORCE_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(ftforce PRIVATE ${FTFORCE_MUJOCO_LIBRARY})
+else()
+  target_sources(ftforce PRIVATE src/simulation_none.cpp)
+endif()
 add_library(ftforce::ftforce ALIAS ftforce)
 target_link_libraries(ftforce PRIVATE urdfdom::urdfdom_model)
 target_link_libraries(ftforce PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
@@ -89,6 +111,7 @@ add_executable(ftforce_cli
   apps/ftforce/cli_analysis.cpp
   apps/ftforce/cmd_faults.cpp
   apps/ftforce/cmd_sweep.cpp
+  apps/ftforce/cmd_simulate.cpp
 )
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce CLI11::CLI11 nlohmann_json::nlohmann_json)

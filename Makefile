@@ -9,7 +9,7 @@ BUILD_FUZZ ?= build-fuzz
 JOBS       ?= $(shell nproc)
 # Debian packages the build needs, by name (see README "Dependencies").
 DEPS := cmake make g++ clang libclang-rt-14-dev libeigen3-dev liburdfdom-dev libyaml-cpp-dev \
-        nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev \
+        nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libmujoco-dev \
         dpkg-dev file \
         python3-dev pybind11-dev python3-numpy python3-pandas python3-matplotlib python3-pytest python3-hypothesis
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)

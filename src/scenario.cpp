@@ -418,6 +418,9 @@ class Parser {
   void parse_manipulator(const Item& item, Scenario& s);
   void parse_human(const Item& item, Scenario& s);
   void parse_faults(const Item& item, Scenario& s);
+  void parse_simulation(const Item& item, Scenario& s);
+  sim::Softness parse_softness(const Item& map, sim::Softness defaults) const;
+  double duration(const Item& item, bool allow_zero) const;
 
   std::string task_joints_text(const std::vector<int>& joints) const {
     std::vector<std::string> numbers;
@@ -846,6 +849,138 @@ void Parser::parse_faults(const Item& item, Scenario& s) {
   }
 }
 
+// ---- the simulation (ftforce simulate; solve, faults and sweep ignore it) -------------------
+
+double Parser::duration(const Item& item, bool allow_zero) const {
+  const double value = number(item);
+  if (allow_zero ? value < 0.0 : value <= 0.0) {
+    fail(item, std::string("must be ") + (allow_zero ? ">= 0" : "> 0") + " s, got " + number_text(value));
+  }
+  return value;
+}
+
+sim::Softness Parser::parse_softness(const Item& map, sim::Softness out) const {
+  if (std::optional<Item> k = find(map, "stiffness")) {
+    out.stiffness = number(*k);
+    if (out.stiffness <= 0.0) fail(*k, "must be > 0 (1/s^2), got " + number_text(out.stiffness));
+  }
+  if (std::optional<Item> b = find(map, "damping")) {
+    out.damping = number(*b);
+    if (out.damping < 0.0) fail(*b, "must be >= 0 (1/s), got " + number_text(out.damping));
+  }
+  return out;
+}
+
+void Parser::parse_simulation(const Item& item, Scenario& s) {
+  expect_map(item, "a map (duration, timestep, gravity, hold, fault, detection_delay, strategy, human, controller)");
+  check_keys(item, {"duration", "timestep", "gravity", "hold", "fault", "detection_delay", "strategy", "human",
+                    "controller"});
+  sim::Settings out;
+  if (std::optional<Item> d = find(item, "duration")) out.duration = duration(*d, false);
+  if (std::optional<Item> dt = find(item, "timestep")) {
+    out.timestep = duration(*dt, false);
+    if (out.timestep > 0.01) fail(*dt, "must be <= 0.01 s for a stable simulation, got " + number_text(out.timestep));
+  }
+  if (out.duration / out.timestep > 1.0e7) {
+    fail(item, "duration / timestep is " + number_text(out.duration / out.timestep) + " steps; at most 1e7");
+  }
+  if (std::optional<Item> g = find(item, "gravity")) {
+    out.gravity = boolean(*g);
+  }
+  if (std::optional<Item> hold = find(item, "hold")) {
+    expect_map(*hold, "a map such as {type: point, stiffness: 1.0e5, damping: 1.0e3}");
+    check_keys(*hold, {"type", "stiffness", "damping", "normal", "friction"});
+    const std::string type = word(require(*hold, "type", "point, weld or wall"), "hold type", {"point", "weld", "wall"});
+    out.hold.type = type == "point" ? sim::HoldType::Point : type == "weld" ? sim::HoldType::Weld : sim::HoldType::Wall;
+    out.hold_given = true;
+    out.hold.softness = parse_softness(*hold, out.hold.softness);
+    std::optional<Item> normal = find(*hold, "normal");
+    std::optional<Item> friction = find(*hold, "friction");
+    if (out.hold.type == sim::HoldType::Wall) {
+      if (!normal) fail(hold->key_line, hold->path + ".normal", "missing required key (the wall's normal, base frame, towards the robot)");
+      const std::vector<double> v = numbers(*normal, 3, "x, y, z in the base frame");
+      const Eigen::Vector3d n(v[0], v[1], v[2]);
+      if (!(n.norm() > 1e-9)) fail(*normal, "must not be the zero vector");
+      out.hold.normal = n.normalized();
+      if (friction) {
+        out.hold.friction = number(*friction);
+        if (out.hold.friction < 0.0) fail(*friction, "must be >= 0, got " + number_text(out.hold.friction));
+      }
+    } else {
+      if (normal) fail(*normal, "only a wall hold has a normal");
+      if (friction) fail(*friction, "only a wall hold has a friction");
+    }
+    const bool moments = std::any_of(s.task.components.begin(), s.task.components.end(),
+                                     [](Component c) { return static_cast<int>(c) >= 3; });
+    if (moments && out.hold.type != sim::HoldType::Weld) {
+      fail(*hold, "a " + type + " hold transmits no moment, and the task has moment components (use type: weld)");
+    }
+  }
+  const Item fault = require(item, "fault", "{joints: [2], at: 0.5, kind: task_torque_loss}");
+  expect_map(fault, "a map such as {joints: [2], at: 0.5, kind: task_torque_loss}");
+  check_keys(fault, {"joints", "at", "kind", "brake"});
+  const Item joints = require(fault, "joints", "the failing joints, e.g. [2]");
+  const std::vector<Item> entries = list(joints, "a list of joints, e.g. [2]");
+  if (entries.empty()) fail(joints, "the list is empty: name the failing joint(s)");
+  for (const Item& entry : entries) {
+    const int j = joint_ref(entry, s.chain);
+    if (std::find(s.task.joints.begin(), s.task.joints.end(), j) == s.task.joints.end()) {
+      fail(entry, "joint " + std::to_string(j + 1) + " does not produce the task force (task joints " +
+                      task_joints_text(s.task.joints) + ")");
+    }
+    if (out.fault.joints.contains(j)) fail(entry, "joint " + std::to_string(j + 1) + " is named twice");
+    out.fault.joints.add(j);
+  }
+  if (out.fault.joints.size() >= static_cast<int>(s.task.joints.size())) {
+    fail(joints, "every task joint fails: nothing is left to compensate");
+  }
+  if (std::optional<Item> at = find(fault, "at")) out.fault.at = duration(*at, true);
+  if (out.fault.at >= out.duration) {
+    fail(find(fault, "at") ? find(fault, "at")->line : fault.line, fault.path + ".at",
+         "the fault at " + number_text(out.fault.at) + " s must come before the end (duration " +
+             number_text(out.duration) + " s)");
+  }
+  if (std::optional<Item> kind = find(fault, "kind")) {
+    const std::string k = word(*kind, "fault kind", {"task_torque_loss", "torque_loss", "brake"});
+    out.fault.kind = k == "task_torque_loss" ? sim::FaultKind::TaskTorqueLoss
+                     : k == "torque_loss"    ? sim::FaultKind::TorqueLoss
+                                             : sim::FaultKind::Brake;
+  }
+  if (std::optional<Item> brake = find(fault, "brake")) {
+    if (out.fault.kind != sim::FaultKind::Brake) fail(*brake, "only kind: brake has a brake");
+    expect_map(*brake, "a map such as {stiffness: 1.0e5, damping: 1.0e3}");
+    check_keys(*brake, {"stiffness", "damping"});
+    out.fault.brake = parse_softness(*brake, out.fault.brake);
+  }
+  if (std::optional<Item> delay = find(item, "detection_delay")) out.detection_delay = duration(*delay, true);
+  if (std::optional<Item> strategy = find(item, "strategy")) {
+    const std::string name = word(*strategy, "strategy", {"robot_first", "human_first", "optimal"});
+    out.strategy = *strategy_from_string(name.c_str());
+  }
+  if (std::optional<Item> human = find(item, "human")) {
+    expect_map(*human, "a map such as {reaction_time: 0.2, time_constant: 0.1}");
+    check_keys(*human, {"reaction_time", "time_constant"});
+    if (std::optional<Item> r = find(*human, "reaction_time")) out.human.reaction_time = duration(*r, true);
+    if (std::optional<Item> tc = find(*human, "time_constant")) out.human.time_constant = duration(*tc, true);
+  }
+  if (std::optional<Item> controller = find(item, "controller")) {
+    expect_map(*controller, "a map such as {gravity_compensation: true, ramp: 0.0}");
+    check_keys(*controller, {"gravity_compensation", "ramp", "null_space", "null_stiffness", "null_damping"});
+    if (std::optional<Item> g = find(*controller, "gravity_compensation")) out.controller.gravity_compensation = boolean(*g);
+    if (std::optional<Item> r = find(*controller, "ramp")) out.controller.ramp = duration(*r, true);
+    if (std::optional<Item> ns = find(*controller, "null_space")) out.controller.null_space = boolean(*ns) ? 1 : 0;
+    if (std::optional<Item> k = find(*controller, "null_stiffness")) {
+      out.controller.null_stiffness = number(*k);
+      if (out.controller.null_stiffness < 0.0) fail(*k, "must be >= 0 N m/rad, got " + number_text(out.controller.null_stiffness));
+    }
+    if (std::optional<Item> b = find(*controller, "null_damping")) {
+      out.controller.null_damping = number(*b);
+      if (out.controller.null_damping < 0.0) fail(*b, "must be >= 0 N m s/rad, got " + number_text(out.controller.null_damping));
+    }
+  }
+  s.simulation = out;
+}
+
 Scenario Parser::parse(const std::string& yaml_text) {
   const auto malformed = [this](const YAML::Mark& mark, const std::string& what) {
     std::string problem = "malformed YAML: " + what;
@@ -874,7 +1009,7 @@ Scenario Parser::parse(const std::string& yaml_text) {
   root.line = root.key_line = 0;
   const std::vector<std::string> top = {"robot",  "angle_unit", "q",          "task",   "manipulator",
                                         "human",  "faults",     "strategies", "prefer", "gravity",
-                                        "on_unreachable"};
+                                        "on_unreachable", "simulation"};
   if (count.documents == 0 || root.node.IsNull()) {
     fail(0, "", "the scenario is empty; it needs the keys robot, angle_unit, q, manipulator, human, faults");
   }
@@ -909,7 +1044,8 @@ Scenario Parser::parse(const std::string& yaml_text) {
              .warnings = {},
              .unreachable_is_error = false,
              .manipulator_force_line = 0,
-             .largest = {}};
+             .largest = {},
+             .simulation = {}};
   s.state.q = q;
   parse_manipulator(manipulator_item, s);
   parse_human(human_item, s);
@@ -949,6 +1085,7 @@ Scenario Parser::parse(const std::string& yaml_text) {
     s.unreachable_is_error = word(*unreachable, "on_unreachable value", {"warn", "error"}) == "error";
   }
   if (std::optional<Item> force = find(manipulator_item, "force")) s.manipulator_force_line = force->line;
+  if (std::optional<Item> simulation = find(root, "simulation")) parse_simulation(*simulation, s);
   s.largest = largest_;
   s.warnings.insert(s.warnings.begin(), warnings_.begin(), warnings_.end());
   return s;

@@ -60,6 +60,8 @@ void register_paper(CLI::App& app, CommandRunner& run);
 void register_faults(CLI::App& app, CommandRunner& run);
 /// `ftforce sweep`: the fault table over a grid, random samples or a path of poses.
 void register_sweep(CLI::App& app, CommandRunner& run);
+/// `ftforce simulate`: the scenario's fault in time (MuJoCo), docs/simulation.md.
+void register_simulate(CLI::App& app, CommandRunner& run);
 
 // --- the robot a subcommand works on --------------------------------------------------------------
 /// Where "the robot" comes from: --robot NAME (a built-in model) or --urdf PATH

@@ -40,6 +40,7 @@ void register_all(CLI::App& app, CommandRunner& run) {
   ftforce::cli::register_paper(app, run);
   ftforce::cli::register_faults(app, run);
   ftforce::cli::register_sweep(app, run);
+  ftforce::cli::register_simulate(app, run);
 }
 
 int print_error(const std::string& message) {

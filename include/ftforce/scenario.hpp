@@ -10,9 +10,11 @@
 
 #include "ftforce/chain.hpp"
 #include "ftforce/fault.hpp"
+#include "ftforce/simulation_settings.hpp"
 #include "ftforce/solver.hpp"
 #include "ftforce/task.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -102,6 +104,9 @@ struct Scenario {
     int line = 0;
     std::string text; ///< as written
   } largest;
+  /// The `simulation:` section (`ftforce simulate`, docs/simulation.md); solve, faults and
+  /// sweep ignore it.
+  std::optional<sim::Settings> simulation;
 };
 
 /// Reads and validates a scenario file. Throws ScenarioError (also for an unreadable file).

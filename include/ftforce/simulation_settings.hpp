@@ -1,0 +1,91 @@
+// ftforce/simulation_settings.hpp — the settings of a physics simulation of a fault (the
+// scenario's `simulation:` section, docs/scenario-format.md): plain values, no MuJoCo.
+// Room: model of the simulation's inputs; read by scenario.cpp, used by simulation.cpp.
+// Kept apart from simulation.hpp so that a scenario can be parsed in a build without MuJoCo.
+#pragma once
+
+#include "ftforce/fault.hpp"
+#include "ftforce/solver.hpp"
+
+#include <Eigen/Core>
+
+namespace ftforce::sim {
+
+/// What the failing joint does from `Fault::at` on (docs/simulation.md).
+enum class FaultKind {
+  TaskTorqueLoss,  ///< the joint stops giving its task torque tau_k; its motor still holds G_k (the paper's model)
+  TorqueLoss,      ///< the motor gives nothing: the joint loses G_k + tau_k
+  Brake,           ///< the motor gives nothing and a brake holds the joint where it is
+};
+const char* to_string(FaultKind kind) noexcept;
+
+/// How the tool is held (the jointly held object, a fixture, a wall).
+enum class HoldType {
+  Point,  ///< a ball joint at the tool point: transmits force only (force tasks)
+  Weld,   ///< a fixture: transmits force and moment (wrench tasks)
+  Wall,   ///< contact with a plane through the tool point, with friction
+};
+const char* to_string(HoldType type) noexcept;
+
+/// A soft constraint of MuJoCo in its direct form, solref = [-stiffness, -damping]: the
+/// constraint's reference acceleration is -stiffness * violation - damping * velocity.
+struct Softness {
+  double stiffness = 1.0e5;  ///< 1/s^2
+  double damping = 1.0e3;    ///< 1/s
+};
+
+struct Hold {
+  HoldType type = HoldType::Point;
+  Softness softness;
+  /// (Wall) the wall's outward normal in the base frame (towards the robot), unit length.
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  /// (Wall) the friction coefficient of the contact.
+  double friction = 1.0;
+};
+
+struct Fault {
+  FaultSet joints;     ///< 0-based chain joints, all in the task
+  double at = 0.5;     ///< s
+  FaultKind kind = FaultKind::TaskTorqueLoss;
+  Softness brake;      ///< (Brake) the brake's stiffness and damping
+};
+
+struct Human {
+  double reaction_time = 0.2;   ///< s after the fault before the human starts to respond
+  double time_constant = 0.1;   ///< s, first-order response toward the strategy's human force
+};
+
+struct Controller {
+  /// The motors add G(q) from the model (the chain's inertials) to their torques.
+  bool gravity_compensation = true;
+  /// s over which the compensating torque U is ramped in (0: at once).
+  double ramp = 0.0;
+  /// Null-space stabilisation of a redundant task: -1 on for redundant tasks (the default),
+  /// 0 off, 1 on.
+  int null_space = -1;
+  double null_stiffness = 50.0;  ///< N m / rad
+  double null_damping = 5.0;     ///< N m s / rad
+  /// Joints outside the task (a wrist) are held at their start by this PD.
+  double hold_stiffness = 200.0;  ///< N m / rad
+  double hold_damping = 20.0;     ///< N m s / rad
+  /// Viscous friction of every joint (no effect at rest), N m s / rad.
+  double joint_damping = 0.5;
+};
+
+struct Settings {
+  double duration = 2.0;   ///< s
+  double timestep = 0.001; ///< s, physics and control step (the controller runs every step)
+  bool gravity = true;     ///< the arm's weight acts (false: the world has no gravity)
+  Hold hold;
+  bool hold_given = false; ///< the file named a hold (else: point for force tasks, weld for wrench tasks)
+  Fault fault;
+  double detection_delay = 0.01;  ///< s from the fault to the controller's first compensating torque
+  Strategy strategy = Strategy::RobotFirst;
+  Human human;
+  Controller controller;
+  /// Settling band: |F(t) - F(end)| <= band_relative * |static jump| + band_absolute.
+  double band_relative = 0.02;
+  double band_absolute = 0.01;  ///< N
+};
+
+}  // namespace ftforce::sim
