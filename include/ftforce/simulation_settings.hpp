@@ -63,8 +63,8 @@ struct Controller {
   /// Null-space stabilisation of a redundant task: -1 on for redundant tasks (the default),
   /// 0 off, 1 on.
   int null_space = -1;
-  double null_stiffness = 50.0;  ///< N m / rad
-  double null_damping = 5.0;     ///< N m s / rad
+  double null_stiffness = 500.0;  ///< N m / rad (2000 is unstable at 1 kHz for the light planar3 links)
+  double null_damping = 20.0;     ///< N m s / rad
   /// Joints outside the task (a wrist) are held at their start by this PD.
   double hold_stiffness = 200.0;  ///< N m / rad
   double hold_damping = 20.0;     ///< N m s / rad
