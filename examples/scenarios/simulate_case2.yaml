@@ -4,6 +4,7 @@
 # The tool point is held by a ball joint (hold: point): at this pose q5 = 0, the wrist is
 # singular and a weld would not let the joint torques fix the force (docs/simulation.md).
 # Run: ftforce simulate examples/scenarios/simulate_case2.yaml --summary --format json
+# Run: ftforce solve examples/scenarios/simulate_case2.yaml (the static numbers; solve ignores simulation:)
 robot: puma560
 angle_unit: deg
 q: [25, 60, 10, 0, 0, 0]
