@@ -458,7 +458,10 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
       j6.bottomRows(3) = jr;
       wrench = j6.transpose().completeOrthogonalDecomposition().solve(-qfrc);
     } else {
-      wrench.head<3>() = jp.transpose().completeOrthogonalDecomposition().solve(-qfrc);
+      // Force only: the 3 x 3 normal equations (Jp has full row rank wherever the hold is
+      // usable), a fixed-size solve instead of a decomposition on the heap every step.
+      const Eigen::Matrix3d gram = jp * jp.transpose();
+      wrench.head<3>() = gram.ldlt().solve(jp * (-qfrc));
     }
     // Into the task frame.
     Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
