@@ -38,6 +38,17 @@ cli="$root/pkg/usr/bin/ftforce"
 "$cli" paper | grep -q "44 of 52 printed values reproduced" || fail "the packaged 'ftforce paper' does not reproduce the tables"
 "$cli" kinematics --urdf ur-noetic_ur5e.urdf --q 0,-1.2,1.5,0,1.5,0 --format json | grep -q '"robot": "ur5e_robot"' \
   || fail "the packaged CLI does not read the bundled ur-noetic_ur5e.urdf"
+# Built with MuJoCo (FTFORCE_WITH_MUJOCO, the default), the CLI links libmujoco: Depends names
+# it, and the packaged `simulate` runs (in this empty folder: MuJoCo writes no log file here).
+if objdump -p "$cli" | grep -q 'NEEDED.*libmujoco'; then
+  grep -q libmujoco <<<"$depends" || fail "Depends ($depends) does not name libmujoco"
+  printf '%s\n' 'robot: puma560' 'angle_unit: deg' 'q: [25, 60, 10, 0, 10, 0]' \
+    'task: {joints: [1, 2, 3]}' 'manipulator: {force: [45, 70, 5]}' 'human: {force: [5, 10, 5], limit: [20, 20, 20]}' \
+    'faults: [[2]]' 'simulation: {duration: 0.2, fault: {joints: [2], at: 0.1}}' > case.yaml
+  "$cli" simulate case.yaml --summary --format json | grep -q '"jump_at_fault"' || fail "the packaged 'ftforce simulate' does not run"
+  rm case.yaml
+  [ -z "$(ls -A .)" ] || fail "the packaged 'ftforce simulate' left files in its working folder: $(ls -A .)"
+fi
 folder=$("$cli" robots --format json | grep '"urdf_folder"')
 grep -q "\"$root/pkg/usr/share/ftforce/robots\"" <<<"$folder" || fail "the packaged CLI reads robots from elsewhere: $folder"
 # The Python module in the package finds the same robot files from its own folder.
