@@ -246,6 +246,25 @@ TEST(Simulation, RedundantTasksSettleWithTheNullSpaceControllerAndTheirAgreement
   }
 }
 
+TEST(Simulation, AWallHoldsAPushAndJumpsByDF0) {
+  REQUIRE_MUJOCO();
+  // The tool pushes down on a table (normal +z, friction 1); the jump's tangential part stays
+  // inside the friction cone. MuJoCo's soft friction lets the contact creep a little: the
+  // end is 2.9 % of |dF0| from the strategy's (measured), pinned below 5 %.
+  const Scenario s = scenario_of(
+      "robot: puma560\nangle_unit: deg\nq: [25, 60, 10, 0, 10, 0]\n"
+      "task: {frame: base, components: [fx, fy, fz], joints: [1, 2, 3]}\n"
+      "manipulator: {force: [0, 0, -60]}\nhuman: {force: [0, 0, -10], limit: [20, 20, 20]}\nfaults: [[2]]\n"
+      "simulation:\n  duration: 1.0\n  hold: {type: wall, normal: [0, 0, 1], friction: 1.0}\n"
+      "  fault: {joints: [2], at: 0.5}\n");
+  const ftforce::Result r = static_result(s);
+  const sim::Outcome o = sim::simulate(s);
+  EXPECT_LT((o.summary.force_before - Eigen::Vector3d(0, 0, -70)).norm(), 1e-2) << text(o.summary.force_before);
+  const double scale = r.jump_at_fault.norm();
+  EXPECT_LT((o.summary.jump_at_fault - v(r.jump_at_fault)).norm(), 0.02 * scale);
+  EXPECT_LT((o.summary.final_jump - v(r.final_jump)).norm(), 0.05 * scale);
+}
+
 TEST(Simulation, IsDeterministic) {
   REQUIRE_MUJOCO();
   const Scenario s = scenario_of(case_two("brake", true, "optimal"));
