@@ -181,7 +181,6 @@ std::string build_mjcf(const Chain& chain, const ForceTask& task, const JointVec
       << softness(settings.fault.brake) << "/>\n";
   }
   x << "  </equality>\n</mujoco>\n";
-  (void)task_has_moments;
   return x.str();
 }
 
@@ -202,8 +201,6 @@ std::unique_ptr<mjModel, ModelDeleter> load(const std::string& xml) {
   if (m == nullptr) throw SimulationError(std::string("MuJoCo cannot load the generated model: ") + error);
   return std::unique_ptr<mjModel, ModelDeleter>(m);
 }
-
-Eigen::Vector3d world_vector(const mjtNum* v) { return {v[0], v[1], v[2]}; }
 
 // ---- the run -------------------------------------------------------------------------------
 
@@ -329,7 +326,7 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
   if (m->nv != n) throw SimulationError("simulation: the generated model has the wrong number of joints");
   const int tool_body = mj_name2id(m, mjOBJ_BODY, "tool");
   const int hold_eq = mj_name2id(m, mjOBJ_EQUALITY, "hold");
-  int wall_geom = mj_name2id(m, mjOBJ_GEOM, "wall");
+  const int wall_geom = mj_name2id(m, mjOBJ_GEOM, "wall");
   std::vector<int> brake_eq(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     brake_eq[static_cast<std::size_t>(i)] = mj_name2id(m, mjOBJ_EQUALITY, ("brake" + std::to_string(i + 1)).c_str());
@@ -351,7 +348,6 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
   Result result;
   bool fault_on = false;
   int worst_status = 0;
-  bool first_compensation_sample = true;
   std::size_t last_before_detect = 0;
   std::size_t last_before_fault = 0;
   const Eigen::VectorXd hmin = state.human_min, hmax = state.human_max;
@@ -439,7 +435,6 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
     for (int r = 0; r < d->nefc; ++r) {
       bool hold_row = false;
       if (d->efc_type[r] == mjCNSTR_EQUALITY && d->efc_id[r] == hold_eq) hold_row = true;
-      if ((d->efc_type[r] == mjCNSTR_FRICTION_DOF) ) hold_row = false;
       if (d->efc_type[r] >= mjCNSTR_CONTACT_FRICTIONLESS && wall_geom >= 0) {
         const mjContact& c = d->contact[d->efc_id[r]];
         hold_row = c.geom1 == wall_geom || c.geom2 == wall_geom;
@@ -511,7 +506,6 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
     }
     if (!faulting) last_before_fault = out.samples.size();
     if (!compensating) last_before_detect = out.samples.size();
-    (void)first_compensation_sample;
     out.samples.push_back(std::move(sample));
   }
   for (const std::string& w : mujoco_warnings) out.warnings.push_back(w);
@@ -539,8 +533,6 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
     sum.human_peak = std::max(sum.human_peak, x.human.norm());
     sum.brake_peak = std::max(sum.brake_peak, x.lock_torque.cwiseAbs().maxCoeff());
   }
-  (void)wall_geom;
-  (void)world_vector;
   return out;
 }
 
