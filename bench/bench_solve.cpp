@@ -185,6 +185,58 @@ int profile(const std::string& spec) {
   return 0;
 }
 
+// --tail=<case>[,passes]: where the tail comes from. Runs the case's 1024 states in the
+// benchmark's order `passes` times (default 30) and keeps, per state, the fastest of its
+// passes: the state's own cost with the machine's interruptions (preemption, interrupts) all
+// but removed, since one pass in 30 is almost surely undisturbed. The percentiles of those
+// per-state minima are the algorithm's tail (some states take more active-set iterations);
+// the benchmark's pooled p99.9 above them is the machine's. Also prints the distribution of
+// the optimal strategy's active-set iterations per state (Result::iterations, summed).
+int tail(const std::string& spec) {
+  const std::size_t comma = spec.find(',');
+  const std::string name = spec.substr(0, comma);
+  const int passes = comma == std::string::npos ? 30 : std::max(1, std::atoi(spec.c_str() + comma + 1));
+  const bench::Case c = bench::make_case(name);
+  auto solver = std::make_unique<Solver>(c.chain, c.task, c.options);
+  auto result = std::make_unique<Result>();
+  const std::size_t count = c.states.size();
+  std::vector<std::uint32_t> best(count, UINT32_MAX), all;
+  std::vector<std::uint32_t> iterations(count, 0);
+  all.reserve(count * static_cast<std::size_t>(passes));
+  for (int pass = 0; pass < passes; ++pass) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const Clock::time_point t0 = Clock::now();
+      solver->set_state(c.states[i]);
+      int its = 0;
+      for (const bench::Call& call : c.calls) {
+        solver->solve(call.faults, call.strategy, *result);
+        its += call.strategy == Strategy::Optimal ? result->iterations : 0;
+      }
+      const Clock::time_point t1 = Clock::now();
+      const auto ns = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+      best[i] = std::min(best[i], ns);
+      all.push_back(ns);
+      iterations[i] = static_cast<std::uint32_t>(its);
+    }
+  }
+  std::sort(best.begin(), best.end());
+  std::sort(all.begin(), all.end());
+  std::sort(iterations.begin(), iterations.end());
+  const double med = percentile(best, 0.5), med_all = percentile(all, 0.5);
+  std::fprintf(stderr, "solve/%s/ftforce, %zu states x %d passes (ns)\n", name.c_str(), count, passes);
+  std::fprintf(stderr, "%-28s %9s %9s %9s %9s %9s %12s\n", "", "median", "p90", "p99", "p99.9", "max", "p99.9/median");
+  std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f %11.2fx\n", "every sample", med_all, percentile(all, 0.9),
+               percentile(all, 0.99), percentile(all, 0.999), static_cast<double>(all.back()),
+               percentile(all, 0.999) / med_all);
+  std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f %11.2fx\n", "per-state minimum", med, percentile(best, 0.9),
+               percentile(best, 0.99), percentile(best, 0.999), static_cast<double>(best.back()),
+               percentile(best, 0.999) / med);
+  std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f\n", "optimal iterations / state", percentile(iterations, 0.5),
+               percentile(iterations, 0.9), percentile(iterations, 0.99), percentile(iterations, 0.999),
+               static_cast<double>(iterations.back()));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -192,6 +244,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("--profile=", 0) == 0) return profile(arg.substr(10));
+    if (arg.rfind("--tail=", 0) == 0) return tail(arg.substr(7));
   }
   std::vector<std::unique_ptr<bench::Case>> cases;
   for (const std::string& name : bench::case_names()) {

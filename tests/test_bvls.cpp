@@ -1089,4 +1089,101 @@ TEST(BvlsReference, KernelsAgreeWithReferenceFactorisations) {
   EXPECT_GE(same_iterations, cases - cases / 20);
 }
 
+// The lexicographic problem's own shapes, which the kernels' shortcuts target (issue 14):
+// stage 1 min ||[A I] x - d|| over a box (m rows, h + m variables: a wide least-squares
+// subproblem whenever more than m variables are free, solved through a QR of its transpose
+// when it has full row rank), then stage 2 min ||x_human|| subject to [A I] x = [A I] x1
+// (m equality rows, full row rank, whose first factorisation is reused).  A is random,
+// rank deficient, has zero columns, duplicated or negated columns (ties), integer data;
+// some bounds are equal, some infinite.  Both stages are compared with the reference
+// factorisations (residual and objective, unique; x and the iterations where they agree),
+// both answers carry a KKT certificate.  10^5 problems times FTFORCE_CASES_SCALE.
+TEST(BvlsReference, LexicographicStagesAgreeWithReferenceFactorisations) {
+  const int cases = ftforce::test::cases(100000);
+  Rng rng(env_seed() + 14);
+  auto ws = std::make_unique<Workspace>();
+  Result fast, ref;
+  long solves = 0, same_iterations = 0;
+  for (int k = 0; k < cases; ++k) {
+    const int m = rng.integer(1, std::min(kMaxEqualities, kMaxVariables / 2));
+    const int h = rng.integer(1, kMaxVariables - m);
+    const int n = h + m;
+    const bool integer = k % 5 == 0;
+    auto draw = [&]() { return integer ? static_cast<double>(rng.integer(-1, 1)) : rng.normal(); };
+    MatrixXd a(m, h);
+    const double kind = rng.uniform(0.0, 1.0);
+    if (kind < 0.3) {  // low rank
+      const int r = rng.integer(0, std::min(m, h));
+      MatrixXd u(m, r), v(r, h);
+      for (int i = 0; i < m; ++i)
+        for (int q = 0; q < r; ++q) u(i, q) = draw();
+      for (int q = 0; q < r; ++q)
+        for (int j = 0; j < h; ++j) v(q, j) = draw();
+      a = u * v;
+    } else {
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < h; ++j) a(i, j) = draw();
+    }
+    for (int j = 0; j < h; ++j) {
+      const double t = rng.uniform(0.0, 1.0);
+      if (t < 0.1) a.col(j).setZero();
+      else if (t < 0.25 && j > 0) a.col(j) = (rng.coin(0.5) ? 1.0 : -1.0) * a.col(rng.integer(0, j - 1));
+    }
+    Case c;
+    Problem& pb = c.pb;
+    pb.C.setZero(m, n);
+    pb.C.leftCols(h) = a;
+    pb.C.rightCols(m).setIdentity();
+    pb.d.resize(m);
+    for (int i = 0; i < m; ++i) pb.d[i] = integer ? static_cast<double>(rng.integer(-3, 3)) : 3.0 * rng.normal();
+    pb.E.resize(0, n);
+    pb.f.resize(0);
+    pb.lo.resize(n);
+    pb.hi.resize(n);
+    for (int j = 0; j < n; ++j) {
+      const double t = rng.uniform(0.0, 1.0);
+      const double w = integer ? 1.0 : rng.uniform(0.1, 2.0);
+      pb.lo[j] = -w;
+      pb.hi[j] = w;
+      if (t < 0.1) {
+        pb.lo[j] = -kInf;  // half-infinite
+      } else if (t < 0.15) {
+        pb.lo[j] = pb.hi[j] = integer ? 0.0 : rng.uniform(-w, w);  // equal bounds
+      } else if (t < 0.2) {
+        pb.hi[j] = kInf;
+      }
+    }
+    SCOPED_TRACE("case " + std::to_string(k) + " m " + std::to_string(m) + " h " + std::to_string(h) + " " +
+                 ftforce::test::describe_seed(100000));
+    // Stage 1 from 0 clipped into the box (solve_box), both paths.
+    ASSERT_EQ(solve_box(pb, nullptr, *ws, fast), Status::Optimal);
+    ASSERT_EQ((detail::solve_box_impl<CheckedTag, true>(pb, nullptr, *ws, ref, -1)), Status::Optimal);
+    for (int stage = 0; stage < 2; ++stage) {
+      const Vector xmax = fast.x.cwiseAbs().cwiseMax(ref.x.cwiseAbs());
+      const Scales s = scales_of(pb, xmax);
+      ASSERT_NEAR(fast.objective, ref.objective, kTestTol * s.obj_scale) << "stage " << stage + 1;
+      ASSERT_LE((fast.residual - ref.residual).lpNorm<Eigen::Infinity>(), kTestTol * (s.d_norm + s.c_norm * s.x_scale))
+          << "stage " << stage + 1;
+      const std::string kkt = kkt_failure(pb, fast);
+      ASSERT_TRUE(kkt.empty()) << "stage " << stage + 1 << ": " << kkt;
+      ++solves;
+      same_iterations += fast.iterations == ref.iterations;
+      if (stage == 1) break;
+      // Stage 2 from the library's stage-1 answer: the stage-1 fit becomes the equality,
+      // the objective the human block.
+      c.x0 = fast.x;
+      std::array<Bound, kMaxVariables> warm = fast.active;
+      pb.E = pb.C;
+      pb.f = pb.C * c.x0;
+      pb.C.setZero(m, n);
+      for (int i = 0; i < m; ++i) pb.C(i, h + i) = 1.0;
+      pb.d.setZero(m);
+      ASSERT_EQ(solve(pb, c.x0, warm.data(), *ws, fast), Status::Optimal);
+      ASSERT_EQ((detail::solve_impl<CheckedTag, true>(pb, c.x0, warm.data(), *ws, ref, -1)), Status::Optimal);
+    }
+  }
+  std::printf("[bvls] lexicographic stages vs reference: %ld solves, same iterations %ld\n", solves, same_iterations);
+  EXPECT_GE(same_iterations, solves - solves / 20);
+}
+
 }  // namespace

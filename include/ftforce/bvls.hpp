@@ -368,6 +368,13 @@ inline void householder_qr(double* a, int rows, int cols, double* tau) noexcept 
   }
 }
 
+/// True iff every p[0..n) is finite: inf * 0 and NaN * 0 are NaN, so the sum stays 0 only then.
+inline bool all_finite(const double* p, Eigen::Index n) noexcept {
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) s += p[i] * 0.0;
+  return s == 0.0;
+}
+
 /// Number of leading diagonal entries of a factored kernel matrix above tol.
 inline int kernel_rank(const double* a, int size, double tol) noexcept {
   int r = 0;
@@ -416,6 +423,10 @@ class ActiveSetSolver {
     m_ = pb_.C.rows();
     me_ = pb_.E.rows();
     c_norm_ = pb_.C.norm();
+    if constexpr (!Reference) {
+      for (Index j = 0; j < n_; ++j)
+        c_col_norm_[static_cast<std::size_t>(j)] = column_norm(pb_.C.data() + j * m_, static_cast<int>(m_));
+    }
     d_norm_ = pb_.d.norm();
     equilibrate_rows();
     if (!start_is_feasible(x0)) {
@@ -433,12 +444,14 @@ class ActiveSetSolver {
                                        : max_iterations;
     int degenerate_run = 0;   // consecutive iterations without movement
     int last_released = -1;   // variable released by the previous iteration
+    bool residual_stale = true;  // x changed since compute_residual (a release leaves x alone)
     for (int it = 0; it < cap; ++it) {
       res.iterations = it + 1;
       const bool bland = degenerate_run >= kBlandAfter;
       res.bland_iterations += bland ? 1 : 0;
 
-      compute_residual();
+      if (Reference || residual_stale) compute_residual();
+      residual_stale = false;
       bool moved = false;
       if (compute_direction()) {
         int block = -1;
@@ -456,7 +469,10 @@ class ActiveSetSolver {
           if (block >= 0 && block == last_released) ws_.no_release[static_cast<std::size_t>(block)] = true;
         }
         last_released = -1;
-        if (block >= 0) continue;  // working set grew; new subproblem
+        if (block >= 0) {  // working set grew; new subproblem
+          residual_stale = true;
+          continue;
+        }
         compute_residual();        // full step: at the subspace minimiser
       }
 
@@ -468,7 +484,7 @@ class ActiveSetSolver {
       last_released = release;
       if (!moved) ++degenerate_run;
     }
-    compute_residual();
+    if (Reference || residual_stale) compute_residual();
     if (!factored_) {
       gather_free();
       factor_equalities();
@@ -486,8 +502,16 @@ class ActiveSetSolver {
     if (pb_.d.size() != pb_.C.rows() || pb_.lo.size() != n || pb_.hi.size() != n || x0.size() != n) return false;
     if (pb_.f.size() != pb_.E.rows()) return false;
     if (pb_.E.rows() > 0 && pb_.E.cols() != n) return false;
-    if (!pb_.C.allFinite() || !pb_.d.allFinite() || !x0.allFinite() || !pb_.f.allFinite()) return false;
-    if (pb_.E.rows() > 0 && !pb_.E.allFinite()) return false;
+    if constexpr (Reference) {
+      if (!pb_.C.allFinite() || !pb_.d.allFinite() || !x0.allFinite() || !pb_.f.allFinite()) return false;
+      if (pb_.E.rows() > 0 && !pb_.E.allFinite()) return false;
+    } else {
+      // One branch-free pass per array (Eigen's allFinite tests every entry in turn).
+      if (!all_finite(pb_.C.data(), pb_.C.size()) || !all_finite(pb_.d.data(), pb_.d.size()) ||
+          !all_finite(x0.data(), x0.size()) || !all_finite(pb_.f.data(), pb_.f.size()))
+        return false;
+      if (pb_.E.rows() > 0 && !all_finite(pb_.E.data(), pb_.E.size())) return false;
+    }
     for (Index j = 0; j < n; ++j) {
       const double l = pb_.lo[j], h = pb_.hi[j];
       if (std::isnan(l) || std::isnan(h) || l > h || l == kInf || h == -kInf) return false;
@@ -602,8 +626,18 @@ class ActiveSetSolver {
   // order) that raise rank(E_F) until it matches.  Blocking steps preserve the
   // property (a blocking column is a combination of the other free columns).
   void make_working_set_independent() noexcept {
-    const Index target = eq_rank_of([&](Index j) { return ws_.state[static_cast<std::size_t>(j)] != Bound::Fixed; });
     Index current = eq_rank_of([&](Index j) { return ws_.state[static_cast<std::size_t>(j)] == Bound::Free; });
+    if constexpr (!Reference) {
+      // rank(E_F) = me already: no release can raise it, and the factorisation just made is
+      // the first iteration's (same free set), so compute_direction reuses it.
+      if (current == me_) {
+        gather_free();
+        eq_rank_ = current;
+        factored_ = true;
+        return;
+      }
+    }
+    const Index target = eq_rank_of([&](Index j) { return ws_.state[static_cast<std::size_t>(j)] != Bound::Fixed; });
     for (Index j = 0; j < n_ && current < target; ++j) {
       const auto ju = static_cast<std::size_t>(j);
       const Bound held = ws_.state[ju];
@@ -634,6 +668,7 @@ class ActiveSetSolver {
       if (ws_.state[static_cast<std::size_t>(j)] == Bound::Free)
         ws_.free_idx[static_cast<std::size_t>(nf_++)] = static_cast<int>(j);
   }
+
 
   // QR of E_F^T: its trailing Q columns give the nullspace basis Z, and the
   // same factors yield lambda.  Valid until the working set changes.
@@ -699,8 +734,10 @@ class ActiveSetSolver {
   // Minimises 1/2||C (x + p) - d||^2 over p with p_j = 0 on held bounds and
   // E p = 0 (minimum-norm p).  Returns false when p is (numerically) zero.
   bool compute_direction() noexcept {
-    gather_free();
-    factor_equalities();
+    if (!factored_) {  // else still valid: the working set has not changed since it was made
+      gather_free();
+      factor_equalities();
+    }
     ws_.p.setZero(n_);
     if (nf_ == 0) return false;
     const Index nz = nf_ - eq_rank_;
@@ -718,7 +755,7 @@ class ActiveSetSolver {
         for (int i = 0; i < m; ++i) lk[i] = cj[i];
       }
       bool zero_row[kMaxRows];
-      for (int i = 0; i < m; ++i) {
+      for (int i = 0; i < m && me_ > 0; ++i) {  // used only to form C_F Z
         bool z = true;
         for (int k = 0; k < nf && z; ++k) z = K.ls[k * kLd + i] == 0.0;
         zero_row[i] = z;
@@ -848,10 +885,12 @@ class ActiveSetSolver {
     const double tol = kRankTol * c_norm_;
     double a_max = 0.0;
     for (int j = 0; j < k; ++j) {
-      K.norm_upd[j] = column_norm(K.ls + j * kLd, m);
+      // Without equalities a = C_F: the same norms as C's columns, computed once per solve.
+      K.norm_upd[j] = me_ == 0 ? c_col_norm_[static_cast<std::size_t>(ws_.free_idx[static_cast<std::size_t>(j)])] : column_norm(K.ls + j * kLd, m);
       a_max = std::max(a_max, K.norm_upd[j]);
     }
     if (!(a_max > tol)) return;
+    if (k > m && wide_min_norm(k, tol)) return;
 
     colpiv_qr(K.ls, m, k, K.ls_tau, K.ls_perm, K.norm_upd, K.norm_dir, true);
     const int r = kernel_rank(K.ls, std::min(m, k), tol);
@@ -875,6 +914,36 @@ class ActiveSetSolver {
       for (int j = r - 1; j >= 0; --j) apply_householder(K.mn + j * kLd + j + 1, k - j, K.mn_tau[j], w + j);
     }
     for (int i = 0; i < k; ++i) y[K.ls_perm[i]] = w[i];
+  }
+
+  // Wide a (m x k, k > m) of full row rank, as stage 1 of the lexicographic problem always
+  // is: a y = rhs is consistent and y is its minimum-norm solution.  One column-pivoted QR
+  // of a^T (k x m), a^T P = Q R, gives it directly, y = Q [R^{-T} P^T rhs; 0], instead of a
+  // QR of a and then of [R11 R12]^T.  Taken only when every pivot clears the rank tolerance
+  // by kWideMargin, so the refactoring path's rank decision (rank m) is not in doubt;
+  // otherwise returns false with kernel.ls untouched and the caller takes that path.
+  bool wide_min_norm(int k, double tol) noexcept {
+    constexpr double kWideMargin = 1e4;
+    auto& K = ws_.kernel;
+    const int m = static_cast<int>(m_);
+    double* t = K.mn;  // a^T, k x m
+    for (int i = 0; i < m; ++i) {
+      double* col = t + i * kLd;
+      for (int c = 0; c < k; ++c) col[c] = K.ls[c * kLd + i];
+    }
+    int perm[kMaxRows];
+    double nu[kMaxRows], nd[kMaxRows];  // kernel.norm_upd holds a's column norms for the fallback
+    colpiv_qr(t, k, m, K.mn_tau, perm, nu, nd);
+    for (int i = 0; i < m; ++i)
+      if (!(std::abs(t[i * kLd + i]) > kWideMargin * tol)) return false;
+    double w[kMaxVariables];
+    for (int i = 0; i < m; ++i) w[i] = K.rhs[perm[i]];
+    upper_transpose_solve(t, m, w);
+    for (int i = m; i < k; ++i) w[i] = 0.0;
+    for (int j = m - 1; j >= 0; --j) apply_householder(t + j * kLd + j + 1, k - j, K.mn_tau[j], w + j);
+    double* y = K.v + eq_rank_;
+    for (int i = 0; i < k; ++i) y[i] = w[i];
+    return true;
   }
 
   // Largest alpha in [0, 1] keeping the free variables in the box; block gets
@@ -1036,6 +1105,7 @@ class ActiveSetSolver {
   Index eq_rank_ = 0;  // numerical rank of E_F
   bool factored_ = false;
   double c_norm_ = 0.0, d_norm_ = 0.0;
+  std::array<double, kMaxVariables> c_col_norm_{};  // ||C e_j|| (kernel path; C_F's column norms when me = 0)
 };
 
 template <class Tag, bool Reference = false>
