@@ -275,6 +275,10 @@ namespace {
 void solve_pose(Solver& solver, Cooperation& state, const std::vector<FaultSet>& faults,
                 const std::vector<Strategy>& strategies, Result& result, PoseOutcome& out) {
   const std::size_t ns = strategies.size();
+  // Each pose from a cold start: its numbers then do not depend on which poses this
+  // thread solved before it, so the output is the same bytes for every thread count and
+  // every slice, and a row equals `ftforce solve` at that pose.
+  solver.forget_warm_starts();
   out.status = solver.set_state(state);
   out.rank = out.status >= Status::Ok ? solver.rank() : 0;
   out.jump_at_fault_norm.assign(faults.size(), 0.0);
@@ -334,8 +338,7 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
   // to the sink. Wake-ups go only to a thread that waits for them (a notify per pose costs
   // futex calls and context switches worth a good part of a core).
   const std::size_t window = static_cast<std::size_t>(threads) * 64;
-  constexpr std::size_t kRun = 8;  // poses a thread takes at a time: grid and path neighbours,
-                                   // whose answers the Solver's warm starts reuse
+  constexpr std::size_t kRun = 8;  // poses a thread takes at a time (one lock per run)
   std::vector<PoseOutcome> ring(window);
   std::vector<char> ready(window, 0);
   std::mutex mutex;

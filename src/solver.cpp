@@ -446,6 +446,11 @@ Status Solver::set_state(const Cooperation& in) noexcept {
   return Status::Ok;
 }
 
+void Solver::forget_warm_starts() noexcept {
+  warm_.valid.fill(false);
+  warm_robot_.valid.fill(false);
+}
+
 bool Solver::fast_reduce() noexcept {
   const double margin = kRankMargin * task_.rank_tolerance;
   const double floor = kRankMargin * kNoiseFloor * p_frobenius_;

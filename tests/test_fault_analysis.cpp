@@ -26,6 +26,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -517,6 +518,78 @@ TEST(Sweep, PerPoseForcesEqualTheFaultTableRunWithThem) {
     EXPECT_EQ(done, poses.count);
     EXPECT_GT(differ_from_scenario, poses.count / 2) << threads << " threads";
   }
+}
+
+// The optimum's warm starts change the last bits of its numbers (the active set takes
+// another path to the same optimum). A sweep starts every pose cold, so on a redundant task
+// where the optimum iterates (the Panda's 6-D wrench, every single fault) every row equals
+// the fault table run alone at that pose, bit for bit, for every thread count.
+TEST(Sweep, RowsDoNotDependOnThePosesSolvedBefore) {
+  Scenario s = load_scenario_file(kExamples + "/panda_wrench.yaml");
+  s.all_single_faults = false;
+  s.faults = analysis::fault_sets_up_to(s.task.joints, 1);
+  std::vector<double> lo, hi;
+  analysis::sample_ranges(s.chain, lo, hi);
+  analysis::PoseSource poses;
+  poses.count = static_cast<std::size_t>(test::cases(1500));
+  poses.fill = [&](std::size_t index, JointVector& q, JointVector& q_out) {
+    q = analysis::sample_pose(lo, hi, 5, index);
+    q_out = q;
+  };
+  for (int threads : {1, 2, 3}) {
+    std::size_t checked = 0;
+    analysis::SweepOptions options;
+    options.threads = threads;
+    (void)analysis::sweep(
+        s, s.faults, poses,
+        [&](const analysis::PoseOutcome& p) {
+          Scenario at = s;
+          JointVector q_out;
+          poses.fill(p.index, at.state.q, q_out);
+          const report::Report r = analysis::run(at);  // a fresh Solver
+          ASSERT_EQ(p.status, r.status);
+          const std::size_t ns = s.strategies.size();
+          for (std::size_t f = 0; f < r.faults.size(); ++f) {
+            for (std::size_t k = 0; k < ns; ++k) {
+              ASSERT_EQ(p.final_jump_norm[f * ns + k], r.faults[f].results[k].final_jump_norm)
+                  << "pose " << p.index << ", fault set " << f << ", strategy " << k << ", " << threads << " threads";
+            }
+          }
+          ++checked;
+        },
+        options);
+    EXPECT_EQ(checked, poses.count);
+  }
+}
+
+// forget_warm_starts: after it, a Solver that solved other states answers as a fresh one.
+TEST(Sweep, ForgettingTheWarmStartsAnswersAsAFreshSolver) {
+  Scenario s = load_scenario_file(kExamples + "/panda_wrench.yaml");
+  std::vector<double> lo, hi;
+  analysis::sample_ranges(s.chain, lo, hi);
+  Solver used(s.chain, s.task, s.options);
+  Result r, fresh_r;
+  Cooperation state = s.state;
+  int differ_warm = 0;
+  const int n = test::cases(400);
+  for (int i = 0; i < n; ++i) {
+    state.q = analysis::sample_pose(lo, hi, 9, static_cast<std::size_t>(i));
+    Solver fresh(s.chain, s.task, s.options);
+    const Status a = fresh.solve(state, FaultSet{3}, Strategy::Optimal, fresh_r);
+    // Warm from the previous states, then forgotten.
+    (void)used.solve(state, FaultSet{3}, Strategy::Optimal, r);
+    if (a >= Status::Ok && r.final_jump_norm != fresh_r.final_jump_norm) ++differ_warm;
+    used.forget_warm_starts();
+    const Status b = used.solve(state, FaultSet{3}, Strategy::Optimal, r);
+    ASSERT_EQ(a, b) << "state " << i;
+    ASSERT_EQ(r.final_jump_norm, fresh_r.final_jump_norm) << "state " << i;
+    for (Eigen::Index c = 0; c < fresh_r.final_jump.size(); ++c) ASSERT_EQ(r.final_jump[c], fresh_r.final_jump[c]);
+    for (Eigen::Index c = 0; c < fresh_r.torque_change.size(); ++c) ASSERT_EQ(r.torque_change[c], fresh_r.torque_change[c]);
+    // Leave a warm start for the next state.
+    state.q = analysis::sample_pose(lo, hi, 10, static_cast<std::size_t>(i));
+    (void)used.solve(state, FaultSet{3}, Strategy::Optimal, r);
+  }
+  std::printf("  warm starts changed the last bits of %d of %d answers\n", differ_warm, n);
 }
 
 // A slow sink lets the workers fill the whole ring: every pose must still reach the sink once,

@@ -123,6 +123,11 @@ class Solver {
   Status solve(const FaultSet& faults, Strategy strategy, Result& out) noexcept;
   /// set_state then solve.
   Status solve(const Cooperation& in, const FaultSet& faults, Strategy strategy, Result& out) noexcept;
+  /// Forgets the working sets the optimum keeps from one solve to the next of the same
+  /// fault set (its warm starts, which survive set_state). The optimum is the same either
+  /// way, but the last bits of its numbers depend on the path the active set took: after
+  /// this call they depend on the next state alone. noexcept, no heap.
+  void forget_warm_starts() noexcept;
 
   [[nodiscard]] const Chain& chain() const noexcept { return chain_; }
   [[nodiscard]] const ForceTask& task() const noexcept { return task_; }
