@@ -17,9 +17,13 @@
 // working set.  The equality rows are always active and handled through an
 // orthonormal nullspace basis of E restricted to the free variables; each
 // subproblem is a rank-revealing minimum-norm least-squares solve.  Every
-// iteration factors afresh (column-pivoted Householder QR of E_F^T and of C_F Z),
-// on hand-written kernels over fixed-size arrays (detail::colpiv_qr & co.); Q is
-// applied as reflectors, never formed, except Z when that takes fewer sweeps.
+// iteration factors afresh (Householder QR of E_F^T and of C_F Z), on hand-written
+// kernels over fixed-size arrays (detail::colpiv_qr & co.); Q is applied as
+// reflectors, never formed, except Z when that takes fewer sweeps.  Where a matrix has
+// full rank with a margin of 1e4 over the rank tolerance, its solution does not depend
+// on a pivot order, so an unpivoted QR serves (of the transpose when C_F Z is wide);
+// otherwise the column-pivoted QR decides the rank.  The first iteration of a problem
+// with equalities reuses the factorisation of the working-set check.
 // The previous Eigen-decomposition path stays as the tests' reference
 // (detail::solve_impl<Tag, true>); see BENCHMARKS.md for what was measured.
 //
@@ -608,10 +612,7 @@ class ActiveSetSolver {
       if (pred(j)) ws_.free_idx[static_cast<std::size_t>(nf++)] = static_cast<int>(j);
     if (nf == 0) return 0;
     if constexpr (!Reference) {
-      auto& K = ws_.kernel;
-      load_eft(nf);
-      colpiv_qr(K.eq, static_cast<int>(nf), static_cast<int>(me_), K.eq_tau, K.eq_perm, K.norm_upd, K.norm_dir);
-      return kernel_rank(K.eq, static_cast<int>(std::min(nf, me_)), kRankTol);
+      return kernel_factor_eft(nf);
     } else {
       ws_.eft.resize(nf, me_);
       for (Index k = 0; k < nf; ++k) ws_.eft.row(k) = ws_.es.col(ws_.free_idx[static_cast<std::size_t>(k)]).transpose();
@@ -677,10 +678,7 @@ class ActiveSetSolver {
     factored_ = true;
     if (me_ == 0 || nf_ == 0) return;
     if constexpr (!Reference) {
-      auto& K = ws_.kernel;
-      load_eft(nf_);
-      colpiv_qr(K.eq, static_cast<int>(nf_), static_cast<int>(me_), K.eq_tau, K.eq_perm, K.norm_upd, K.norm_dir);
-      eq_rank_ = kernel_rank(K.eq, static_cast<int>(std::min(nf_, me_)), kRankTol);
+      eq_rank_ = kernel_factor_eft(nf_);
     } else {
       ws_.eft.resize(nf_, me_);
       for (Index k = 0; k < nf_; ++k) ws_.eft.row(k) = ws_.es.col(ws_.free_idx[static_cast<std::size_t>(k)]).transpose();
@@ -688,6 +686,30 @@ class ActiveSetSolver {
       eq_rank_ = leading_rank(ws_.eq_qr.matrixQR(), kRankTol);
       ws_.q = ws_.eq_qr.householderQ();
     }
+  }
+
+  // Kernel path: QR of E_F^T (nf x me) in kernel.eq, returns rank(E_F).  When E_F has full
+  // row rank the factorisation's only uses (the range and nullspace of E_F^T, and lambda
+  // from R) do not depend on the column order, so an unpivoted QR serves, taken when every
+  // pivot clears the rank tolerance by 1e4 (the rows are unit, so the tolerance is
+  // absolute); otherwise the column-pivoted QR decides the rank as before.
+  Index kernel_factor_eft(Index nf) noexcept {
+    constexpr double kMargin = 1e4;
+    auto& K = ws_.kernel;
+    const int nfi = static_cast<int>(nf), me = static_cast<int>(me_);
+    load_eft(nf);
+    if (nfi >= me) {
+      householder_qr(K.eq, nfi, me, K.eq_tau);
+      bool clear = true;
+      for (int i = 0; i < me && clear; ++i) clear = std::abs(K.eq[i * kLd + i]) > kMargin * kRankTol;
+      if (clear) {
+        for (int i = 0; i < me; ++i) K.eq_perm[i] = i;
+        return me_;
+      }
+      load_eft(nf);
+    }
+    colpiv_qr(K.eq, nfi, me, K.eq_tau, K.eq_perm, K.norm_upd, K.norm_dir);
+    return kernel_rank(K.eq, std::min(nfi, me), kRankTol);
   }
 
   // Kernel path: E_F^T (nf x me, scaled rows) into kernel.eq.
@@ -891,6 +913,7 @@ class ActiveSetSolver {
     }
     if (!(a_max > tol)) return;
     if (k > m && wide_min_norm(k, tol)) return;
+    if (k <= m && tall_full_rank(k, tol)) return;
 
     colpiv_qr(K.ls, m, k, K.ls_tau, K.ls_perm, K.norm_upd, K.norm_dir, true);
     const int r = kernel_rank(K.ls, std::min(m, k), tol);
@@ -917,9 +940,10 @@ class ActiveSetSolver {
   }
 
   // Wide a (m x k, k > m) of full row rank, as stage 1 of the lexicographic problem always
-  // is: a y = rhs is consistent and y is its minimum-norm solution.  One column-pivoted QR
-  // of a^T (k x m), a^T P = Q R, gives it directly, y = Q [R^{-T} P^T rhs; 0], instead of a
-  // QR of a and then of [R11 R12]^T.  Taken only when every pivot clears the rank tolerance
+  // is: a y = rhs is consistent and y is its minimum-norm solution.  One QR of a^T (k x m,
+  // unpivoted: with full row rank the order of a's rows does not matter), a^T = Q R, gives it
+  // directly, y = Q [R^{-T} rhs; 0], instead of a column-pivoted QR of a and then a QR of
+  // [R11 R12]^T.  Taken only when every pivot clears the rank tolerance
   // by kWideMargin, so the refactoring path's rank decision (rank m) is not in doubt;
   // otherwise returns false with kernel.ls untouched and the caller takes that path.
   bool wide_min_norm(int k, double tol) noexcept {
@@ -931,16 +955,40 @@ class ActiveSetSolver {
       double* col = t + i * kLd;
       for (int c = 0; c < k; ++c) col[c] = K.ls[c * kLd + i];
     }
-    int perm[kMaxRows];
-    double nu[kMaxRows], nd[kMaxRows];  // kernel.norm_upd holds a's column norms for the fallback
-    colpiv_qr(t, k, m, K.mn_tau, perm, nu, nd);
+    householder_qr(t, k, m, K.mn_tau);  // full row rank: the row order does not matter
     for (int i = 0; i < m; ++i)
       if (!(std::abs(t[i * kLd + i]) > kWideMargin * tol)) return false;
     double w[kMaxVariables];
-    for (int i = 0; i < m; ++i) w[i] = K.rhs[perm[i]];
+    for (int i = 0; i < m; ++i) w[i] = K.rhs[i];
     upper_transpose_solve(t, m, w);
     for (int i = m; i < k; ++i) w[i] = 0.0;
     for (int j = m - 1; j >= 0; --j) apply_householder(t + j * kLd + j + 1, k - j, K.mn_tau[j], w + j);
+    double* y = K.v + eq_rank_;
+    for (int i = 0; i < k; ++i) y[i] = w[i];
+    return true;
+  }
+
+  // Tall or square a (m x k, k <= m) of full column rank: the least-squares solution is
+  // unique, so column pivoting (which only serves the rank decision) is not needed.  An
+  // unpivoted QR of a copy, taken only when every pivot clears the rank tolerance by
+  // kWideMargin; otherwise returns false with kernel.ls and kernel.rhs untouched.
+  bool tall_full_rank(int k, double tol) noexcept {
+    constexpr double kMargin = 1e4;
+    auto& K = ws_.kernel;
+    const int m = static_cast<int>(m_);
+    double* t = K.mn;
+    for (int j = 0; j < k; ++j) {
+      const double* src = K.ls + j * kLd;
+      double* dst = t + j * kLd;
+      for (int i = 0; i < m; ++i) dst[i] = src[i];
+    }
+    householder_qr(t, m, k, K.mn_tau);
+    for (int j = 0; j < k; ++j)
+      if (!(std::abs(t[j * kLd + j]) > kMargin * tol)) return false;
+    double w[kMaxRows];
+    for (int i = 0; i < m; ++i) w[i] = K.rhs[i];
+    for (int j = 0; j < k; ++j) apply_householder(t + j * kLd + j + 1, m - j, K.mn_tau[j], w + j);
+    upper_solve(t, k, w);
     double* y = K.v + eq_rank_;
     for (int i = 0; i < k; ++i) y[i] = w[i];
     return true;
