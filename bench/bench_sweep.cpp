@@ -34,7 +34,8 @@ Scenario scenario_of(const bench::Case& c) {
              .faults_up_to = 0,
              .strategies = {},
              .warnings = {},
-             .largest = {}};
+             .largest = {},
+             .simulation = {}};
   for (const bench::Call& call : c.calls) {
     if (std::find(s.faults.begin(), s.faults.end(), call.faults) == s.faults.end()) s.faults.push_back(call.faults);
     if (std::find(s.strategies.begin(), s.strategies.end(), call.strategy) == s.strategies.end()) {

@@ -335,7 +335,9 @@ TEST(FaultsCli, RandomTablesSummaryMatchesAPlainLoop) {
                .all_single_faults = false,
                .faults_up_to = 0,
                .strategies = {},
-               .warnings = {}};
+               .warnings = {},
+               .largest = {},
+               .simulation = {}};
     s.faults = analysis::fault_sets_up_to(s.task.joints, std::min<int>(2, static_cast<int>(s.task.joints.size())));
     s.strategies = {Strategy::RobotFirst, Strategy::HumanFirst, Strategy::Optimal};
     if (test::detail::chance(rng, 0.5)) s.strategies = {Strategy::HumanFirst, Strategy::RobotFirst};
