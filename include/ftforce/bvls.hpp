@@ -933,7 +933,7 @@ class ActiveSetSolver {
       }
       householder_qr(K.mn, k, r, K.mn_tau);
       upper_transpose_solve(K.mn, r, w);
-      for (int i = r; i < k; ++i) w[i] = 0.0;
+      for (int i = std::max(r, 0); i < k; ++i) w[i] = 0.0;  // r >= 0; said for g++ -Warray-bounds
       for (int j = r - 1; j >= 0; --j) apply_householder(K.mn + j * kLd + j + 1, k - j, K.mn_tau[j], w + j);
     }
     for (int i = 0; i < k; ++i) y[K.ls_perm[i]] = w[i];
