@@ -7,6 +7,7 @@
 #include "ftforce/analysis.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
+#include "ftforce/simulation.hpp"
 #include "ftforce/sweep.hpp"
 #include "ftforce/urdf.hpp"
 
@@ -760,6 +761,17 @@ std::string sweep_text(const Scenario& scenario, const std::string& grid, const 
   return text;
 }
 
+// The scenario's simulation as the CLI writes it: (CSV time series, summary JSON). The GIL
+// is released while MuJoCo runs; SimulationError becomes the module's SimulationError.
+std::pair<std::string, std::string> simulate_text(const Scenario& scenario) {
+  sim::Outcome outcome;
+  {
+    py::gil_scoped_release release;
+    outcome = sim::simulate(scenario);
+  }
+  return {sim::to_csv(outcome), sim::summary_json(outcome)};
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -772,6 +784,11 @@ PYBIND11_MODULE(_core, m) {
       .attr("__doc__") =
       "A scenario file that cannot be used (a ValueError): the message is '<file>:<line>: <key path>: <problem>', "
       "as the CLI prints it.";
+
+  py::register_exception<sim::SimulationError>(m, "SimulationError", PyExc_ValueError)
+      .attr("__doc__") =
+      "A simulation that cannot run (a ValueError): no simulation: section, MuJoCo missing or refusing the "
+      "model; one line, as the CLI prints it.";
 
   // Status as a Python enum.IntEnum (compares with ints: `result.status < 0`), values as C++.
   {
@@ -1080,6 +1097,9 @@ PYBIND11_MODULE(_core, m) {
         py::arg("path"), py::arg("path_text"), py::arg("per_fault"),
         "Validates a sweep (the CLI's checks and messages, as ValueError) and returns {size, columns, "
         "text_columns}.");
+  m.def("_simulate_text", &simulate_text, py::arg("scenario"),
+        "The scenario's simulation (its simulation: section, docs/simulation.md) as (the CSV of `ftforce "
+        "simulate`, the JSON of `ftforce simulate --summary --format json`). Use ftforce.simulate.");
   m.def("_sweep_text", &sweep_text, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
         py::arg("path"), py::arg("path_text"), py::arg("per_fault"), py::arg("begin") = 0,
         py::arg("end") = py::none(), py::arg("threads") = 0, py::arg("format") = "csv",

@@ -1,18 +1,15 @@
-"""examples/python/06_simulation_timeline.py: the force over time from `ftforce simulate`'s CSV
-(docs/simulation.md). Top: the task force components of the first run (solid) and the human's
-share (dashed). Bottom: the force jump |F(t) - F before the fault| of every run given.
+"""examples/python/06_simulation_timeline.py: the fault in time (docs/simulation.md).
 
-Usage (from the project folder; matplotlib only, no display needed):
-    build/ftforce simulate examples/scenarios/simulate_case2.yaml --output case2.csv
-    build/ftforce simulate examples/scenarios/simulate_case2_brake.yaml --output brake.csv
-    /usr/bin/python3 examples/python/06_simulation_timeline.py docs/images/simulation_case2.png \
-        "task torque loss=case2.csv" "brake=brake.csv" --fault 0.5 --detect 0.51 --react 0.7
-Each run is LABEL=FILE.csv. --fault, --detect and --react draw the fault, the detection and
-the start of the human's reaction (s).
+The paper's Case II on the PUMA 560, simulated in MuJoCo by ``ftforce.simulate``: joint 2
+fails at 0.5 s, the controller compensates 10 ms later (robot first), the human reacts after
+0.2 s. Top: the task force and the human's share for the paper's task torque loss
+(``ftforce.plot.timeline``). Bottom: the jump |F(t) - F before the fault| for the three fault
+kinds (the scenario's, then its text with ``kind: torque_loss`` and the brake scenario).
+
+Run from the project folder (no display needed; writes simulation_case2.png into FOLDER):
+    PYTHONPATH=build/python /usr/bin/python3 examples/python/06_simulation_timeline.py [FOLDER]
 """
-import argparse
-import csv
-import math
+import sys
 from pathlib import Path
 
 import matplotlib
@@ -20,58 +17,41 @@ import matplotlib
 matplotlib.use("Agg")  # files only
 
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
+import ftforce  # noqa: E402
+import ftforce.plot  # noqa: E402
 
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header, data = rows[0], [[float(x) for x in r] for r in rows[1:]]
-    return {name: [r[i] for r in data] for i, name in enumerate(header)}
+out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
+scenarios = Path("examples/scenarios")
+case2 = scenarios / "simulate_case2.yaml"
 
-
-parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-parser.add_argument("png")
-parser.add_argument("runs", nargs="+", help="LABEL=FILE.csv")
-parser.add_argument("--fault", type=float)
-parser.add_argument("--detect", type=float)
-parser.add_argument("--react", type=float)
-args = parser.parse_args()
-
-runs = []
-for item in args.runs:
-    label, _, file = item.partition("=")
-    runs.append((label, read(file)))
+text = case2.read_text()
+assert "kind: task_torque_loss" in text
+torque_loss = ftforce._core.load_scenario_text(text.replace("kind: task_torque_loss", "kind: torque_loss"),
+                                               str(case2), str(scenarios))
+runs = [("task torque loss (the paper's model)", ftforce.simulate(case2)),
+        ("torque loss (the motor gives nothing)", ftforce.simulate(torque_loss)),
+        ("brake", ftforce.simulate(scenarios / "simulate_case2_brake.yaml"))]
 
 fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
-label0, first = runs[0]
-components = [c[2:] for c in first if c.startswith("f_")]
-colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
-for c, colour in zip(components, colours):
-    top.plot(first["t"], first["f_" + c], color=colour, label=f"F {c}")
-    top.plot(first["t"], first["h_" + c], color=colour, linestyle="--", linewidth=1, label=f"human {c}")
-top.set_ylabel("force (N)")
-top.set_title(f"{label0}: F (solid), the human's share (dashed)", fontsize=10)
-top.legend(ncol=3, fontsize=8)
-
-for (label, run), colour in zip(runs, colours):
-    t = run["t"]
-    fault = args.fault if args.fault is not None else t[0]
-    before = next(i for i, x in enumerate(t) if x >= fault) - 1
-    before = max(before, 0)
-    f0 = [run["f_" + c][before] for c in components]
-    jump = [math.sqrt(sum((run["f_" + c][i] - f0[k]) ** 2 for k, c in enumerate(components))) for i in range(len(t))]
-    bottom.plot(t, jump, color=colour, label=label)
-bottom.set_ylabel("|F(t) - F before| (N)")
-bottom.set_xlabel("t (s)")
+series, summary = runs[0][1]
+ftforce.plot.timeline(series, top, summary=summary,
+                      title="Case II, joint 2 fails: F (solid), the human's share (dashed)")
+for label, (df, s) in runs:
+    components = [c for c in df.columns if c.startswith("f_")]
+    force = df[components].to_numpy()
+    before = force[np.searchsorted(df["t"].to_numpy(), s["fault_at"]) - 1]
+    bottom.plot(df["t"], np.linalg.norm(force - before, axis=1), label=label)
+    print(f"{label}: jump at the fault {np.linalg.norm(s['jump_at_fault']):.2f} N "
+          f"(static {np.linalg.norm(s['static_jump_at_fault']):.2f} N), "
+          f"final {np.linalg.norm(s['final_jump']):.2f} N")
+bottom.set_ylabel("|F(t) - F before| [N]")
+bottom.set_xlabel("t [s]")
 bottom.legend(fontsize=8)
 for ax in (top, bottom):
-    for x, name in ((args.fault, "fault"), (args.detect, "detected"), (args.react, "human reacts")):
-        if x is not None:
-            ax.axvline(x, color="grey", linewidth=0.8, linestyle=":")
-            if ax is bottom:
-                ax.annotate(name, (x, ax.get_ylim()[1]), rotation=90, va="top", ha="right", fontsize=7, color="grey")
     ax.grid(alpha=0.3)
 fig.tight_layout()
-Path(args.png).parent.mkdir(parents=True, exist_ok=True)
-fig.savefig(args.png, dpi=110)
-print(f"wrote {args.png}")
+out.mkdir(parents=True, exist_ok=True)
+fig.savefig(out / "simulation_case2.png", dpi=110)
+print(f"wrote {out / 'simulation_case2.png'}")

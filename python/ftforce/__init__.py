@@ -27,6 +27,7 @@ from ._core import (  # noqa: F401  (re-exported API)
     Result,
     Scenario,
     ScenarioError,
+    SimulationError,
     Solver,
     Status,
     __version__,
@@ -42,7 +43,7 @@ from ._core import (  # noqa: F401  (re-exported API)
 __all__ = [
     "MAX_DOF", "MAX_TASK", "Chain", "Result", "Scenario", "ScenarioError", "Solver",
     "Status", "__version__", "dh", "load_scenario", "load_urdf", "robot", "robot_names",
-    "solve_scenario", "fault_table", "sweep",
+    "solve_scenario", "fault_table", "sweep", "simulate", "SimulationError",
 ]
 
 
@@ -106,6 +107,35 @@ def fault_table(scenario, up_to=None) -> dict:
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     return _fault_table(scenario, up_to)
+
+
+def simulate(scenario):
+    """The fault in time: the scenario's ``simulation:`` section run in MuJoCo, as ``ftforce simulate``.
+
+    ``scenario`` is a ``Scenario`` or a path. Returns ``(series, summary)``: ``series`` a pandas
+    DataFrame with the CLI's CSV columns, one row per physics step: ``t`` (s), ``f_<c>`` the
+    task force and ``h_<c>`` the human's share per task component (task frame, N or N m),
+    ``tau_<j>`` the motor torques, ``q_<j>`` the positions and ``lock_<j>`` the brake reaction
+    torques per joint (1-based); ``summary`` the dict of ``ftforce simulate --summary --format
+    json`` (``jump_at_fault`` beside ``static_jump_at_fault`` and ``paper_jump_at_fault``,
+    ``final_jump`` beside ``static_final_jump``, ``peak_jump_norm``, ``settling_time``,
+    ``human_peak``, ``fault_at``, ... ; jumps ``dF = F~ - F``). The GIL is released while it
+    runs. ``SimulationError`` (a ValueError) when it cannot run; see docs/simulation.md.
+
+    >>> series, summary = ftforce.simulate("examples/scenarios/simulate_case2.yaml")
+    >>> summary["jump_at_fault"], summary["static_jump_at_fault"]
+    """
+    import io
+    import json
+
+    import pandas as pd
+
+    from . import _core
+
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    csv_text, summary = _core._simulate_text(scenario)
+    return pd.read_csv(io.StringIO(csv_text), float_precision="round_trip"), json.loads(summary)
 
 
 def _pose_spec(grid=None, samples=None, seed=None, path=None) -> dict:

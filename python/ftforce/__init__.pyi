@@ -4,7 +4,7 @@ import os
 from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 from ._core import (MAX_DOF as MAX_DOF, MAX_TASK as MAX_TASK, Chain as Chain, Result as Result,
-                    Scenario as Scenario, ScenarioError as ScenarioError,
+                    Scenario as Scenario, ScenarioError as ScenarioError, SimulationError as SimulationError,
                     Solver as Solver, Status as Status, __version__ as __version__, dh as dh,
                     robot as robot, robot_names as robot_names)
 
@@ -16,6 +16,7 @@ def solve_scenario(scenario: Union[Scenario, PathLike]) -> Dict[str, Any]: ...
 
 Grid = Union[str, Sequence[Tuple[int, float, float, int]]]
 
+def simulate(scenario: Union[Scenario, PathLike]) -> Tuple[Any, Dict[str, Any]]: ...
 def fault_table(scenario: Union[Scenario, PathLike], up_to: Optional[int] = None) -> Dict[str, Any]: ...
 def sweep(scenario: Union[Scenario, PathLike], grid: Optional[Grid] = None, samples: Optional[int] = None,
           seed: Optional[int] = None, path: Optional[PathLike] = None, threads: Optional[int] = None,

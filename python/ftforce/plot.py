@@ -278,3 +278,41 @@ def path_profile(df, ax=None, *, title: Optional[str] = None):
     ax.set_title(title if title is not None else "fault tolerance along the path")
     ax.legend(fontsize=8)
     return ax
+
+
+def timeline(df, ax=None, *, summary: Optional[dict] = None, title: Optional[str] = None):
+    """The task force over time from a simulation: each component of ``f_<c>`` solid, the
+    human's share ``h_<c>`` dashed, in the component's unit (N, or N m for moments).
+
+    ``df`` is the series of ``ftforce.simulate`` (or ``pandas.read_csv`` of ``ftforce
+    simulate``'s CSV). With ``summary`` (the dict ``ftforce.simulate`` returns beside it), the
+    fault and its detection are marked. Returns ``ax``.
+    """
+    import matplotlib.pyplot as plt
+
+    if "t" not in df.columns:
+        raise ValueError("timeline: expected a simulation DataFrame (columns t, f_<component>, h_<component>)")
+    components = [c[2:] for c in df.columns if c.startswith("f_")]
+    if not components:
+        raise ValueError("timeline: expected a simulation DataFrame (columns t, f_<component>, h_<component>)")
+    if len(df) == 0:
+        raise ValueError("timeline: the DataFrame has no rows")
+    if ax is None:
+        ax = plt.figure(figsize=(7.2, 4.0)).add_subplot()
+    t = df["t"].to_numpy(dtype=float)
+    for colour, c in zip(_COLOURS * 4, components):
+        unit = "N m" if c.startswith("m") else "N"
+        ax.plot(t, df[f"f_{c}"].to_numpy(dtype=float), "-", color=colour, label=f"F {c} [{unit}]")
+        if f"h_{c}" in df.columns:
+            ax.plot(t, df[f"h_{c}"].to_numpy(dtype=float), "--", color=colour, lw=1.0, label=f"human {c}")
+    if summary is not None and "fault_at" in summary:
+        at = float(summary["fault_at"])
+        ax.axvline(at, color="0.3", lw=0.8, ls=":")
+        ax.annotate("fault", (at, 1.0), xycoords=("data", "axes fraction"), fontsize=8, va="top", ha="right")
+        if "detection_delay" in summary:
+            ax.axvline(at + float(summary["detection_delay"]), color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("task force")
+    ax.set_title(title if title is not None else "task force over time")
+    ax.legend(fontsize=7, ncol=2)
+    return ax

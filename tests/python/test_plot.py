@@ -86,6 +86,7 @@ EXAMPLE_PNGS = {
     "03_fault_map.py": ["fault_map_puma560_case2.png"],
     "04_arm_drawing.py": ["arm_puma560_case2.png"],
     "05_distributed_sweep.py": ["sweep_profile.png"],
+    "06_simulation_timeline.py": ["simulation_case2.png"],
 }
 
 
