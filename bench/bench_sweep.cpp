@@ -5,6 +5,7 @@
 //   sweep/iiwa14_pairs/threads:T      iiwa14 forces, every pair locked, optimal
 // Each pose is one of the case's 1024 states, forces and all (PoseSource::fill_state): the
 // very inputs of solve/<case>/ftforce, so the two costs per solve compare like for like.
+//   sweep/<case>/two_independent      two one-thread sweeps at once: the ceiling of the machine
 //   sweep/<case>/held_forces          one thread, the first state's forces held at every pose,
 //                                     as `ftforce sweep` holds the scenario's (some poses then
 //                                     have no answer, as in a real sweep)
@@ -16,6 +17,7 @@
 
 #include <algorithm>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace ftforce {
@@ -79,6 +81,36 @@ void bench_sweep(benchmark::State& st, const bench::Case* c, int threads, bool o
   st.counters["answered_fraction"] = pose_count > 0 ? static_cast<double>(answered) / pose_count : 0.0;
 }
 
+// The machine's own ceiling for two threads: two single-thread sweeps of the same poses at
+// once, each on its own thread with its own Solver, no hand-over between them. poses_per_s
+// counts both, so threads:2 / threads:1 compares with two_independent / threads:1.
+void bench_two_independent(benchmark::State& st, const bench::Case* c) {
+  const Scenario s = scenario_of(*c);
+  analysis::PoseSource poses;
+  poses.count = c->states.size();
+  poses.fill = [c](std::size_t index, JointVector& q, JointVector& q_out) {
+    q = c->states[index].q;
+    q_out = q;
+  };
+  poses.fill_state = [c](std::size_t index, Cooperation& state) {
+    const Cooperation& own = c->states[index];
+    state.manipulator_force = own.manipulator_force;
+    state.human_force = own.human_force;
+    state.human_min = own.human_min;
+    state.human_max = own.human_max;
+  };
+  analysis::SweepOptions options;
+  options.threads = 1;
+  const auto one = [&] { analysis::sweep(s, s.faults, poses, [](const analysis::PoseOutcome&) {}, options); };
+  for (auto _ : st) {
+    std::thread other(one);
+    one();
+    other.join();
+  }
+  const double pose_count = 2.0 * static_cast<double>(poses.count) * static_cast<double>(st.iterations());
+  st.counters["poses_per_s"] = benchmark::Counter(pose_count, benchmark::Counter::kIsRate);
+}
+
 const bool registered = [] {
   for (const char* name : {"panda_all_single", "iiwa14_pairs"}) {
     const bench::Case* c = new bench::Case(bench::make_case(name));  // lives for the process
@@ -89,6 +121,10 @@ const bool registered = [] {
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }
+    const std::string two = std::string("sweep/") + name + "/two_independent";
+    benchmark::RegisterBenchmark(two.c_str(), [c](benchmark::State& st) { bench_two_independent(st, c); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     const std::string held = std::string("sweep/") + name + "/held_forces";
     benchmark::RegisterBenchmark(held.c_str(), [c](benchmark::State& st) { bench_sweep(st, c, 1, false); })
         ->Unit(benchmark::kMillisecond)
