@@ -287,3 +287,21 @@ def test_public_functions_have_stubs_and_docstrings():
             value = getattr(module, name)
             if callable(value):
                 assert (value.__doc__ or "").strip(), f"{module.__name__}.{name} has no docstring"
+
+
+def test_rows_do_not_depend_on_threads_on_a_redundant_task():
+    """The Panda's 6-D wrench (the optimum iterates, and warm starts would move its last
+    digits): one thread, two threads and two halves give the same rows, bit for bit."""
+    panda = SCENARIOS / "panda_wrench.yaml"
+    one = ftforce.sweep(panda, samples=3000, seed=4, threads=1)
+    two = ftforce.sweep(panda, samples=3000, seed=4, threads=2)
+    assert one.equals(two)
+    from ftforce import _core
+
+    spec = dict(grid="", samples="3000", seed="4", path="", path_text=None)
+    sc = ftforce.load_scenario(panda)
+    whole = _core._sweep_text(sc, per_fault=False, threads=1, **spec).splitlines()
+    halves = (_core._sweep_text(sc, per_fault=False, threads=2, begin=0, end=1500, **spec).splitlines()
+              + _core._sweep_text(sc, per_fault=False, threads=2, begin=1500, end=3000, **spec).splitlines()[1:])
+    assert halves == whole
+    assert whole == cli_text("sweep", panda, "--samples", "3000", "--seed", "4", "--threads", "2").splitlines()
