@@ -47,8 +47,9 @@ Scenario scenario_of(const bench::Case& c) {
   return s;
 }
 
-void bench_sweep(benchmark::State& st, const bench::Case* c, int threads, bool own_forces) {
-  const Scenario s = scenario_of(*c);
+// The case's states as a sweep's poses: each pose's q and, with `own_forces`, its forces and
+// human limits too (the very inputs of solve/<case>/ftforce).
+analysis::PoseSource poses_of(const bench::Case* c, bool own_forces) {
   analysis::PoseSource poses;
   poses.count = c->states.size();
   poses.fill = [c](std::size_t index, JointVector& q, JointVector& q_out) {
@@ -64,6 +65,12 @@ void bench_sweep(benchmark::State& st, const bench::Case* c, int threads, bool o
       state.human_max = own.human_max;
     };
   }
+  return poses;
+}
+
+void bench_sweep(benchmark::State& st, const bench::Case* c, int threads, bool own_forces) {
+  const Scenario s = scenario_of(*c);
+  const analysis::PoseSource poses = poses_of(c, own_forces);
   analysis::SweepOptions options;
   options.threads = threads;
   std::size_t answered = 0;
@@ -86,19 +93,7 @@ void bench_sweep(benchmark::State& st, const bench::Case* c, int threads, bool o
 // counts both, so threads:2 / threads:1 compares with two_independent / threads:1.
 void bench_two_independent(benchmark::State& st, const bench::Case* c) {
   const Scenario s = scenario_of(*c);
-  analysis::PoseSource poses;
-  poses.count = c->states.size();
-  poses.fill = [c](std::size_t index, JointVector& q, JointVector& q_out) {
-    q = c->states[index].q;
-    q_out = q;
-  };
-  poses.fill_state = [c](std::size_t index, Cooperation& state) {
-    const Cooperation& own = c->states[index];
-    state.manipulator_force = own.manipulator_force;
-    state.human_force = own.human_force;
-    state.human_min = own.human_min;
-    state.human_max = own.human_max;
-  };
+  const analysis::PoseSource poses = poses_of(c, true);
   analysis::SweepOptions options;
   options.threads = 1;
   const auto one = [&] { analysis::sweep(s, s.faults, poses, [](const analysis::PoseOutcome&) {}, options); };

@@ -11,6 +11,7 @@
 #include "support/cli.hpp"
 #include "support/cooperation.hpp"
 #include "support/random.hpp"
+#include "support/scenarios.hpp"
 
 #include "ftforce/analysis.hpp"
 #include "ftforce/report.hpp"
@@ -41,21 +42,34 @@ using Json = nlohmann::json;
 
 const std::string kExamples = std::string(FTFORCE_SOURCE_DIR) + "/examples/scenarios";
 
-const std::string kCase2 =
-    "robot: puma560\n"
-    "angle_unit: deg\n"
-    "q: [25, 60, 10, 0, 0, 0]\n"
-    "task:\n"
-    "  frame: tool\n"
-    "  components: [fx, fy, fz]\n"
-    "  joints: [1, 2, 3]\n"
-    "manipulator:\n"
-    "  force: [45, 70, 5]\n"
-    "human:\n"
-    "  force: [5, 10, 5]\n"
-    "  limit: [20, 20, 20]\n";
+const std::string& kCase2 = test::kCase2Yaml;
 
 Scenario parse(const std::string& yaml) { return load_scenario_string(yaml, "case.yaml", kExamples); }
+
+// `count` poses sampled within the chain's joint ranges (seed `seed`), in library units both ways.
+analysis::PoseSource sampled_poses(const Chain& chain, std::uint64_t seed, std::size_t count) {
+  std::vector<double> lo, hi;
+  analysis::sample_ranges(chain, lo, hi);
+  analysis::PoseSource poses;
+  poses.count = count;
+  poses.fill = [lo, hi, seed](std::size_t index, JointVector& q, JointVector& q_out) {
+    q = analysis::sample_pose(lo, hi, seed, index);
+    q_out = q;
+  };
+  return poses;
+}
+
+// A sweep's outcome at one pose against the fault table run there on its own, number for number.
+void expect_outcome_is(const analysis::PoseOutcome& p, const report::Report& r, std::size_t strategies) {
+  ASSERT_EQ(p.status, r.status) << "pose " << p.index;
+  for (std::size_t f = 0; f < r.faults.size(); ++f) {
+    EXPECT_EQ(p.jump_at_fault_norm[f], r.faults[f].results[0].jump_at_fault_norm) << "pose " << p.index;
+    for (std::size_t k = 0; k < strategies; ++k) {
+      EXPECT_EQ(p.statuses[f * strategies + k], r.faults[f].results[k].status) << "pose " << p.index;
+      EXPECT_EQ(p.final_jump_norm[f * strategies + k], r.faults[f].results[k].final_jump_norm) << "pose " << p.index;
+    }
+  }
+}
 
 fs::path write(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path path = dir / name;
@@ -433,15 +447,9 @@ TEST(Sweep, EveryPoseEqualsTheFaultTableRunThere) {
           JointVector q_out;
           poses.fill(p.index, at.state.q, q_out);
           const report::Report r = analysis::run(at);
-          ASSERT_EQ(p.status, r.status);
+          expect_outcome_is(p, r, s.strategies.size());
+          if (p.status != r.status) return;
           const std::size_t ns = s.strategies.size();
-          for (std::size_t f = 0; f < r.faults.size(); ++f) {
-            EXPECT_EQ(p.jump_at_fault_norm[f], r.faults[f].results[0].jump_at_fault_norm);
-            for (std::size_t k = 0; k < ns; ++k) {
-              EXPECT_EQ(p.statuses[f * ns + k], r.faults[f].results[k].status);
-              EXPECT_EQ(p.final_jump_norm[f * ns + k], r.faults[f].results[k].final_jump_norm);
-            }
-          }
           // The row's summary is the fault table's.
           report::Report ranked = r;
           analysis::rank_faults(ranked);
@@ -464,14 +472,7 @@ TEST(Sweep, EveryPoseEqualsTheFaultTableRunThere) {
 // table run at that pose with that pose's forces, for every thread count.
 TEST(Sweep, PerPoseForcesEqualTheFaultTableRunWithThem) {
   const Scenario s = parse(kCase2 + "faults: {up_to: 2}\n");
-  std::vector<double> lo, hi;
-  analysis::sample_ranges(s.chain, lo, hi);
-  analysis::PoseSource poses;
-  poses.count = 300;
-  poses.fill = [&](std::size_t index, JointVector& q, JointVector& q_out) {
-    q = analysis::sample_pose(lo, hi, 11, index);
-    q_out = q;
-  };
+  analysis::PoseSource poses = sampled_poses(s.chain, 11, 300);
   // A force of its own per pose, the human's limits around it (some poses infeasible).
   poses.fill_state = [&](std::size_t index, Cooperation& state) {
     const double k = static_cast<double>(index % 17);
@@ -497,15 +498,8 @@ TEST(Sweep, PerPoseForcesEqualTheFaultTableRunWithThem) {
         [&](const analysis::PoseOutcome& p) {
           ASSERT_EQ(p.index, expected++);
           const report::Report r = expected_at(p.index);
-          ASSERT_EQ(p.status, r.status);
-          const std::size_t ns = s.strategies.size();
-          for (std::size_t f = 0; f < r.faults.size(); ++f) {
-            EXPECT_EQ(p.jump_at_fault_norm[f], r.faults[f].results[0].jump_at_fault_norm);
-            for (std::size_t k = 0; k < ns; ++k) {
-              EXPECT_EQ(p.statuses[f * ns + k], r.faults[f].results[k].status) << "pose " << p.index;
-              EXPECT_EQ(p.final_jump_norm[f * ns + k], r.faults[f].results[k].final_jump_norm) << "pose " << p.index;
-            }
-          }
+          expect_outcome_is(p, r, s.strategies.size());
+          if (p.status != r.status) return;
           // The hook was used: the answer differs from the scenario's own forces at the pose.
           Scenario plain = s;
           JointVector q_out;
@@ -530,14 +524,7 @@ TEST(Sweep, RowsDoNotDependOnThePosesSolvedBefore) {
   Scenario s = load_scenario_file(kExamples + "/panda_wrench.yaml");
   s.all_single_faults = false;
   s.faults = analysis::fault_sets_up_to(s.task.joints, 1);
-  std::vector<double> lo, hi;
-  analysis::sample_ranges(s.chain, lo, hi);
-  analysis::PoseSource poses;
-  poses.count = static_cast<std::size_t>(test::cases(1500));
-  poses.fill = [&](std::size_t index, JointVector& q, JointVector& q_out) {
-    q = analysis::sample_pose(lo, hi, 5, index);
-    q_out = q;
-  };
+  const analysis::PoseSource poses = sampled_poses(s.chain, 5, static_cast<std::size_t>(test::cases(1500)));
   for (int threads : {1, 2, 3}) {
     std::size_t checked = 0;
     analysis::SweepOptions options;
@@ -599,14 +586,7 @@ TEST(Sweep, ForgettingTheWarmStartsAnswersAsAFreshSolver) {
 // ring's end and handed poses of the previous lap to the sink again).
 TEST(Sweep, ASlowSinkStillGetsEveryPoseOnceInOrder) {
   const Scenario s = parse(kCase2 + "faults: {up_to: 1}\n");
-  std::vector<double> lo, hi;
-  analysis::sample_ranges(s.chain, lo, hi);
-  analysis::PoseSource poses;
-  poses.count = 2000;
-  poses.fill = [&](std::size_t index, JointVector& q, JointVector& q_out) {
-    q = analysis::sample_pose(lo, hi, 7, index);
-    q_out = q;
-  };
+  const analysis::PoseSource poses = sampled_poses(s.chain, 7, 2000);
   std::vector<double> single;
   analysis::SweepOptions one;
   one.threads = 1;

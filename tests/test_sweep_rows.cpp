@@ -5,6 +5,7 @@
 // (analysis::run + rank_faults) at that pose; bad options are std::invalid_argument with the
 // CLI's message. (Sorts after test_bvls.cpp, as the linking order needs.)
 #include "support/cli.hpp"
+#include "support/scenarios.hpp"
 
 #include "ftforce/analysis.hpp"
 #include "ftforce/report.hpp"
@@ -25,20 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kCase2 =
-    "robot: puma560\n"
-    "angle_unit: deg\n"
-    "q: [25, 60, 10, 0, 0, 0]\n"
-    "task:\n"
-    "  frame: tool\n"
-    "  components: [fx, fy, fz]\n"
-    "  joints: [1, 2, 3]\n"
-    "manipulator:\n"
-    "  force: [45, 70, 5]\n"
-    "human:\n"
-    "  force: [5, 10, 5]\n"
-    "  limit: [20, 20, 20]\n"
-    "faults: {up_to: 2}\n";
+const std::string kCase2 = test::kCase2Yaml + "faults: {up_to: 2}\n";
 
 Scenario parse(const std::string& yaml) { return load_scenario_string(yaml, "case.yaml", ""); }
 
