@@ -268,8 +268,8 @@ Cooperation make_state(const Solver& solver, py::handle q, py::handle manipulato
 
 Solver make_solver(const Chain& chain, const std::vector<std::string>& components, py::object joints,
                    const std::string& frame, py::object torque_limits, bool gravity, const std::string& prefer,
-                   py::object weights, double rank_tolerance, double jump_tolerance, int max_iterations,
-                   bool fast_paths) {
+                   py::object weights, double rank_tolerance, double jump_tolerance, double tie_tolerance,
+                   int max_iterations, bool fast_paths) {
   if (!weights.is_none()) {
     value_error("weights: not supported by this version of the C++ Solver (the optimum is lexicographic); pass None");
   }
@@ -291,6 +291,7 @@ Solver make_solver(const Chain& chain, const std::vector<std::string>& component
   options.gravity = gravity;
   options.prefer = prefer_arg(prefer);
   options.jump_tolerance = jump_tolerance;
+  options.tie_tolerance = tie_tolerance;
   options.max_iterations = max_iterations;
   options.fast_paths = fast_paths;
   if (py::isinstance<py::str>(torque_limits)) {
@@ -960,7 +961,7 @@ PYBIND11_MODULE(_core, m) {
            py::arg("joints") = py::make_tuple(0, 1, 2), py::arg("frame") = "tool",
            py::arg("torque_limits") = py::none(), py::arg("gravity") = true, py::arg("prefer") = "robot",
            py::arg("weights") = py::none(), py::kw_only(), py::arg("rank_tolerance") = 1e-10,
-           py::arg("jump_tolerance") = 1e-9, py::arg("max_iterations") = 0, py::arg("fast_paths") = true,
+           py::arg("jump_tolerance") = 1e-9, py::arg("tie_tolerance") = 1e-7, py::arg("max_iterations") = 0, py::arg("fast_paths") = true,
            "components: task wrench components in the order fx fy fz mx my mz (a subsequence). joints: 0-based "
            "chain joints that produce the force, increasing (None: all). frame: 'tool' or 'base'. torque_limits: "
            "None (the model's), 'none' (no limits) or (min, max), each a number or shape (nt,). gravity: bound "

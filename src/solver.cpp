@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -282,6 +283,9 @@ Solver::Solver(Chain chain, const ForceTask& task, const SolverOptions& options)
     any_torque_limit_ = any_torque_limit_ || std::isfinite(torque_min_[i]) || std::isfinite(torque_max_[i]);
   }
   if (!(options_.jump_tolerance > 0.0)) throw std::invalid_argument("jump_tolerance: must be > 0");
+  if (!(options_.tie_tolerance >= 0.0) || !std::isfinite(options_.tie_tolerance)) {
+    throw std::invalid_argument("tie_tolerance: must be >= 0 and finite");
+  }
   motor_bounded_ = options_.gravity && chain_.has_inertials();
   gravity_.setZero(nt_);
   gravity_valid_ = true;
@@ -862,19 +866,31 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
   warm_.active[locked] = bvls_result_.active;
   warm_.valid[locked] = true;
 
-  // Stage 2 and 3: the stage-1 optimum A y = A y1 becomes an equality constraint.
-  pb.E = pb.C;
-  pb.f.noalias() = pb.C * bvls_result_.x;
+  // Stages 2 and 3 keep stage 1's jump: its optimum A y = A y1 becomes an equality.
+  y1_ = bvls_result_.x;
+  stage1_c_ = pb.C;
+  stage1_d_ = pb.d;
+  const double jump1 = bvls_result_.residual.norm();  // ||W dF|| at stage 1's optimum
   // A variable held at a bound with a nonzero multiplier sits at that bound in every
   // minimiser (the gradient A^T dF is the same for all of them), so it is fixed there:
   // exact, and it keeps later stages from drifting along near-null directions of A.
   // Rounding in the residual is about eps (|d| + |A| |y|); the columns of A are unit.
-  const double multiplier_tol = 1e-9 * (1.0 + pb.d.norm() + pb.C.norm() * bvls_result_.x.norm());
+  const double multiplier_tol = 1e-9 * (1.0 + pb.d.norm() + pb.C.norm() * y1_.norm());
+  // Ties within the tolerance (docs/architecture.md): a bound whose multiplier mu would add at
+  // most mu (hi - lo) / |dF| <= tie to the jump across its whole range only weakly holds.
+  const double tie = options_.tie_tolerance * (1.0 + weighted_norm(task_force_) + weighted_norm(jump0_));
+  std::uint32_t fixed = 0, weak = 0;
   for (int j = 0; j < nv; ++j) {
     const bvls::Bound held = bvls_result_.active[static_cast<std::size_t>(j)];
-    if ((held == bvls::Bound::Lower || held == bvls::Bound::Upper) &&
-        std::abs(bvls_result_.multipliers[j]) > multiplier_tol) {
-      pb.lo[j] = pb.hi[j] = bvls_result_.x[j];
+    const double mu = std::abs(bvls_result_.multipliers[j]);
+    if (lo_[j] == hi_[j]) {
+      fixed |= 1u << j;
+    } else if ((held == bvls::Bound::Lower || held == bvls::Bound::Upper) && mu > multiplier_tol) {
+      if (mu * (hi_[j] - lo_[j]) <= tie * jump1) {
+        weak |= 1u << j;
+      } else {
+        fixed |= 1u << j;
+      }
     }
   }
   // Who gives way first: prefer robot = least human change, prefer human = least torque change.
@@ -882,6 +898,46 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
   // Stage 3 is implied by the equality when the second block is a function of the first:
   // dh = f - Pk U always; U from dh when Pk has full column rank.
   const bool stage3_implied = !human_first_stage || (pk_fast_ && reduced_rank_ == h_);
+  // A near-tie: the minimisers within the tolerance form a set the exact equality shrinks to
+  // one end of (stage 1's free columns nearly dependent, or a weakly held bound). Then the
+  // later stages run on the rows that stay independent, with the weak bounds free, and their
+  // answer is kept if its jump is within the tolerance of stage 1's; else the exact stages.
+  if (tie > 0.0 && jump1 > 0.0 && (fixed | weak) != 0 && (independent_rows(fixed) || weak != 0)) {
+    pb.E.resize(tie_row_count_, nv);
+    for (int i = 0; i < tie_row_count_; ++i) pb.E.row(i) = stage1_c_.row(tie_rows_[static_cast<std::size_t>(i)]);
+    pb.f.noalias() = pb.E * y1_;
+    for (int j = 0; j < nv; ++j) {
+      const bool fix = ((fixed >> j) & 1u) != 0;
+      pb.lo[j] = fix ? y1_[j] : lo_[j];
+      pb.hi[j] = fix ? y1_[j] : hi_[j];
+    }
+    bool relaxed_capped = false;
+    later_stages(false, relaxed_capped, iterations);
+    tie_residual_ = stage1_d_;
+    tie_residual_.noalias() -= stage1_c_ * bvls_result_.x;
+    if (tie_residual_.norm() <= jump1 + tie) {
+      capped = capped || relaxed_capped;
+      return;
+    }
+  }
+  pb.E = stage1_c_;
+  pb.f.noalias() = stage1_c_ * y1_;
+  const std::uint32_t held = fixed | weak;
+  for (int j = 0; j < nv; ++j) {
+    const bool fix = ((held >> j) & 1u) != 0;
+    pb.lo[j] = fix ? y1_[j] : lo_[j];
+    pb.hi[j] = fix ? y1_[j] : hi_[j];
+  }
+  bvls_result_.x = y1_;
+  later_stages(stage3_implied, capped, iterations);
+}
+
+void Solver::later_stages(bool stage3_implied, bool& capped, int& iterations) noexcept {
+  const int nv = h_ + m_;
+  bvls::Problem& pb = problem_;
+  const int cap = options_.max_iterations > 0 ? options_.max_iterations : -1;
+  const bool human_first_stage = options_.prefer == Prefer::Robot;
+  bvls_result_.x = y1_;
   for (int stage = 0; stage < (stage3_implied ? 1 : 2); ++stage) {
     const bool minimise_human = (stage == 0) == human_first_stage;
     const int begin = minimise_human ? h_ : 0;
@@ -898,16 +954,68 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
     pb.C.setZero(size, nv);
     for (int j = 0; j < size; ++j) pb.C(j, begin + j) = scale_[begin + j];
     pb.d.setZero(size);
-    s = bvls::solve(pb, x_stage_, bvls_result_.active.data(), bvls_ws_, bvls_result_, cap);
+    const bvls::Status s = bvls::solve(pb, x_stage_, bvls_result_.active.data(), bvls_ws_, bvls_result_, cap);
     iterations += bvls_result_.iterations;
     capped = capped || s == bvls::Status::IterationLimit;
     if (static_cast<int>(s) < 0) {
-      // Cannot happen for a feasible start; keep the stage-1 answer rather than none.
+      // Cannot happen for a feasible start; keep the stage's start rather than none.
       bvls_result_.x = x_stage_;
       break;
     }
   }
   x_opt_ = bvls_result_.x.cwiseProduct(scale_);  // back to x = [U; dh]
+}
+
+bool Solver::independent_rows(std::uint32_t fixed) noexcept {
+  const int nv = h_ + m_;
+  // The rows of stage 1's matrix over the columns that may still move, packed.
+  int nf = 0;
+  for (int j = 0; j < nv; ++j) {
+    if (((fixed >> j) & 1u) == 0) ++nf;
+  }
+  tie_work_.resize(m_, nf);
+  for (int j = 0, c = 0; j < nv; ++j) {
+    if (((fixed >> j) & 1u) == 0) tie_work_.col(c++) = stage1_c_.col(j);
+  }
+  std::array<double, kMaxTask> left{};  // squared norm of each row's part not yet spanned
+  double largest = 0.0;
+  for (int i = 0; i < m_; ++i) {
+    left[static_cast<std::size_t>(i)] = tie_work_.row(i).squaredNorm();
+    largest = std::max(largest, left[static_cast<std::size_t>(i)]);
+  }
+  largest = std::sqrt(largest);
+  // Pivoted modified Gram-Schmidt: take the row with the largest part not yet spanned, until
+  // what is left is within the tie tolerance (near-dependent) of the rows taken. The parts are
+  // downdated to choose the pivot and recomputed where a decision depends on them.
+  std::uint32_t taken = 0;
+  tie_row_count_ = 0;
+  for (int step = 0; step < m_; ++step) {
+    int best = -1;
+    for (int i = 0; i < m_; ++i) {
+      if (!((taken >> i) & 1u) && (best < 0 || left[static_cast<std::size_t>(i)] > left[static_cast<std::size_t>(best)])) best = i;
+    }
+    const double best_norm = tie_work_.row(best).norm();
+    if (best_norm <= options_.tie_tolerance * largest) {
+      // The rest is dependent: to rounding, where the exact stages see the same set, or
+      // nearly, where they would pin one end (also below bvls::kRankTol: stage 1 may then
+      // stop anywhere on the near-tie, and the exact equality pins that point).
+      const double rounding = 64.0 * std::numeric_limits<double>::epsilon() * largest;
+      for (int i = 0; i < m_; ++i) {
+        if (!((taken >> i) & 1u) && tie_work_.row(i).norm() > rounding) return true;
+      }
+      return false;
+    }
+    taken |= 1u << best;
+    tie_rows_[static_cast<std::size_t>(tie_row_count_++)] = best;
+    tie_work_.row(best) *= 1.0 / best_norm;
+    for (int i = 0; i < m_; ++i) {
+      if ((taken >> i) & 1u) continue;
+      const double c = tie_work_.row(i).dot(tie_work_.row(best));
+      tie_work_.row(i) -= c * tie_work_.row(best);
+      left[static_cast<std::size_t>(i)] = std::max(left[static_cast<std::size_t>(i)] - c * c, 0.0);
+    }
+  }
+  return false;
 }
 
 void Solver::finish(Result& out) noexcept {

@@ -926,6 +926,11 @@ TEST(ExamplesBadInput, SolverRejectsBadTasksAtConstruction) {
     EXPECT_NE(message(task, options).find("jump_tolerance"), std::string::npos) << bad;
   }
   options = {};
+  for (const double bad : {-1e-9, kNaN, std::numeric_limits<double>::infinity()}) {
+    options.tie_tolerance = bad;
+    EXPECT_NE(message(task, options).find("tie_tolerance"), std::string::npos) << bad;
+  }
+  options = {};
   options.torque_min = ftforce::TaskJointVector::Constant(6, -1.0);
   options.torque_max = ftforce::TaskJointVector::Constant(6, 1.0);
   options.torque_min[4] = kNaN;

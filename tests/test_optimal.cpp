@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -22,10 +23,13 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Random torque limits around the pre-fault torque: sometimes none, sometimes tight, sometimes
-// an equal pair (the joint cannot change at all).
+// an equal pair (the joint cannot change at all). Exact ties only (tie_tolerance 0): the
+// certificates and the brute force below are of the exact lexicographic optimum; the default
+// tolerance is compared with it in NeverWorseThanThePaperAndCertifiedOnRandomCases.
 SolverOptions random_limits(test::Rng& rng, const Solver& probe, Prefer prefer) {
   SolverOptions o;
   o.prefer = prefer;
+  o.tie_tolerance = 0.0;
   const int nt = probe.task_joint_count();
   o.torque_min.resize(nt);
   o.torque_max.resize(nt);
@@ -88,12 +92,15 @@ TEST(Optimal, NeverWorseThanThePaperAndCertifiedOnRandomCases) {
   test::Rng rng = test::make_rng("Optimal.Random");
   const int count = test::cases(100000);
   int improved = 0;
+  int near_ties = 0;
+  int differ = 0;
   for (int i = 0; i < count; ++i) {
     const test::CooperationCase c = test::random_cooperation(rng);
     const Prefer prefer = test::detail::chance(rng, 0.5) ? Prefer::Robot : Prefer::Human;
     Solver probe(c.chain, c.task);
     ASSERT_EQ(probe.set_state(c.state), Status::Ok);
-    Solver solver(c.chain, c.task, random_limits(rng, probe, prefer));
+    const SolverOptions options = random_limits(rng, probe, prefer);
+    Solver solver(c.chain, c.task, options);
     ASSERT_EQ(solver.set_state(c.state), Status::Ok);
     Result opt, robot, human;
     ASSERT_GE(static_cast<int>(solver.solve(c.faults, Strategy::Optimal, opt)), 0) << "case " << i;
@@ -142,10 +149,36 @@ TEST(Optimal, NeverWorseThanThePaperAndCertifiedOnRandomCases) {
       }
     }
     EXPECT_LE((opt.manipulator_force + opt.human_force - opt.final_jump - solver.task_force()).norm(), tol);
+    // The default tie tolerance against the exact optimum just certified: its jump at most
+    // the tolerance larger (never smaller), its first objective (the human's change when the
+    // robot gives way first, else the torques') never larger, every bound still held.
+    SolverOptions tied_options = options;
+    tied_options.tie_tolerance = SolverOptions{}.tie_tolerance;
+    Solver tied_solver(c.chain, c.task, tied_options);
+    Result tied;
+    ASSERT_GE(static_cast<int>(tied_solver.solve(c.state, c.faults, Strategy::Optimal, tied)), 0) << "case " << i;
+    const double tie = tied_options.tie_tolerance *
+                       (1.0 + solver.weighted_norm(solver.task_force()) + opt.jump_at_fault_norm);
+    EXPECT_LE(tied.final_jump_norm, opt.final_jump_norm + tie + tol) << "case " << i;
+    EXPECT_GE(tied.final_jump_norm, opt.final_jump_norm - tol) << "case " << i;
+    const auto first_objective = [&](const Result& r) {
+      return prefer == Prefer::Robot ? r.human_change.norm() : r.torque_change.norm();
+    };
+    EXPECT_LE(first_objective(tied), first_objective(opt) + tol) << "case " << i;
+    EXPECT_EQ(tied.torque_violation, 0u) << "case " << i;
+    for (int k = 0; k < solver.task_size(); ++k) {
+      EXPECT_GE(tied.human_force[k], c.state.human_min[k] - tol);
+      EXPECT_LE(tied.human_force[k], c.state.human_max[k] + tol);
+    }
+    if ((tied.human_force - opt.human_force).norm() > tol) ++near_ties;
+    if ((tied.human_force - opt.human_force).norm() > 0 || (tied.torque - opt.torque).norm() > 0) ++differ;
     if (::testing::Test::HasFailure()) return;
   }
   // The optimum beats both sequential strategies in a good share of the cases.
   EXPECT_GT(improved, count / 100);
+  // Near-ties are rare in random cases: the tolerance changes few answers.
+  EXPECT_LT(near_ties, count / 100) << near_ties << " of " << count;
+  std::printf("[          ] %d of %d random cases broke a near-tie differently (%d differ at all)\n", near_ties, count, differ);
 }
 
 // --- Brute force on small problems ------------------------------------------------------
@@ -246,6 +279,62 @@ TEST(Optimal, EveryForceJointLockedIsTheClippedHuman) {
   EXPECT_LE((Eigen::Vector3d(r.human_force) - Eigen::Vector3d(20, 20, 10)).norm(), 1e-9);
   EXPECT_EQ(r.human_active, 0b011u);
   EXPECT_EQ(r.human_saturated, 0b011u);
+}
+
+TEST(Optimal, ANearTieIsBrokenByTheHumansLeastChangeOnBothSidesOfIt) {
+  // Case II with joint 3 locked: the least jump (28.558 N) is a segment along which the
+  // human's fy and joint 1 trade off, exactly at the paper's pose. Rotating the tool by
+  // 1e-10..1e-7 rad (q4) tilts it: the exact lexicographic optimum (tie_tolerance 0) jumps to
+  // one end (fy = -20 or +20 N, depending on the side), the default keeps the human's
+  // least change (fy = 10 N, no change) with a jump within its tolerance of the least.
+  SolverOptions exact_options;
+  exact_options.tie_tolerance = 0.0;
+  Solver exact(robots::puma560(), arm(), exact_options);
+  Solver tied(robots::puma560(), arm());
+  Cooperation state = case_two_state();
+  ASSERT_EQ(tied.set_state(state), Status::Ok);
+  state.torque = tied.torque();  // the loop holds the torques, as a controller would
+  state.manipulator_force.resize(0);
+  const FaultSet joint3{2};
+  for (const double q4 : {1e-12, -1e-12, 1e-10, -1e-10, 1e-8, -1e-8, 1e-7, -1e-7}) {
+    Cooperation moved = state;
+    moved.q[3] = q4;
+    Result e, t;
+    ASSERT_EQ(exact.solve(moved, joint3, Strategy::Optimal, e), Status::Degraded);
+    ASSERT_EQ(tied.solve(moved, joint3, Strategy::Optimal, t), Status::Degraded);
+    // (At 1e-12 rad the exact stages see an exact tie: below bvls's rank tolerance.)
+    if (std::abs(q4) >= 1e-10) EXPECT_NEAR(std::abs(e.human_force[1]), 20.0, 1e-6) << q4;
+    EXPECT_NEAR(t.human_force[1], 10.0, 1e-9) << q4;
+    const double tie = tied.options().tie_tolerance * (1.0 + tied.task_force().norm() + t.jump_at_fault_norm);
+    EXPECT_GE(t.final_jump_norm, e.final_jump_norm - 1e-12) << q4;
+    EXPECT_LE(t.final_jump_norm, e.final_jump_norm + tie) << q4;
+    EXPECT_GT(t.final_jump_norm, 28.55) << q4;
+  }
+  // Every joint moved at random by about 2e-8 rad, the jitter of a held wrist in the
+  // simulation: the same answer each time, never a larger human change than the exact one.
+  test::Rng rng = test::make_rng("Optimal.NearTie");
+  for (int i = 0; i < 500; ++i) {
+    Cooperation moved = state;
+    for (int j = 0; j < 6; ++j) moved.q[j] += test::detail::uniform(rng, -4e-8, 4e-8);
+    Result e, t;
+    exact.solve(moved, joint3, Strategy::Optimal, e);
+    tied.solve(moved, joint3, Strategy::Optimal, t);
+    const double tie = tied.options().tie_tolerance * (1.0 + tied.task_force().norm() + t.jump_at_fault_norm);
+    EXPECT_NEAR(t.human_force[1], 10.0, 1e-9) << i;
+    EXPECT_LE(t.human_change.norm(), e.human_change.norm() + 1e-9) << i;
+    EXPECT_LE(t.final_jump_norm, e.final_jump_norm + tie) << i;
+    EXPECT_GE(t.final_jump_norm, e.final_jump_norm - 1e-12) << i;
+  }
+  // Beyond the tolerance the tilt is a real preference: at 1e-5 rad the end is 3e-4 N
+  // better (> 1.6e-5 N), and both answer the exact optimum.
+  Cooperation moved = state;
+  moved.q[3] = 1e-5;
+  Result e, t;
+  exact.solve(moved, joint3, Strategy::Optimal, e);
+  tied.solve(moved, joint3, Strategy::Optimal, t);
+  EXPECT_NEAR(std::abs(e.human_force[1]), 20.0, 1e-6);
+  EXPECT_LE((t.human_force - e.human_force).norm(), 1e-9);
+  EXPECT_NEAR(t.final_jump_norm, e.final_jump_norm, 1e-12);
 }
 
 TEST(Optimal, ZeroHumanLimitIsTheRobotsLeastSquares) {

@@ -85,11 +85,9 @@ TEST(Simulation, PumaTaskTorqueLossJumpsByDF0AndSettlesAtEachStrategysFinalJump)
                                    {"[-30, 80, -20, 0, -20, 30]", 3}};
   for (const Case& c : cases) {
     for (const std::string strategy : {"robot_first", "human_first", "optimal"}) {
-      // Left out: Case II with joint 3 locked under optimal. Its first stage has a tie (the
-      // human's fy and joint 1 trade off), and the Solver's second stage (least human
-      // change) answers fy = +20 or -20 N instead of 10 N as the wrist moves by 1e-8 rad:
-      // the controller's target flips, the slow human chases it, and F never settles.
-      if (c.q == "[25, 60, 10, 0, 0, 0]" && c.joint == 3 && strategy == "optimal") continue;
+      // Case II with joint 3 locked under optimal has a near-tie (the human's fy and joint 1
+      // trade off): it settles because the Solver's tie tolerance keeps the controller's
+      // target from flipping between fy = +20 and -20 N as the wrist moves by 1e-8 rad.
       const Scenario s = scenario_of(puma_force(
           c.q, "  duration: 1.5\n  hold: {type: point}\n  fault: {joints: [" + std::to_string(c.joint) +
                    "], at: 0.3, kind: task_torque_loss}\n  strategy: " + strategy +
@@ -106,6 +104,23 @@ TEST(Simulation, PumaTaskTorqueLossJumpsByDF0AndSettlesAtEachStrategysFinalJump)
       EXPECT_TRUE(std::isfinite(o.summary.settling_time)) << where;
     }
   }
+}
+
+TEST(Simulation, CaseTwoJointThreeSettlesOnlyWithTheTieTolerance) {
+  REQUIRE_MUJOCO();
+  // The near-tie above, with the exact lexicographic optimum (tie_tolerance 0): its target
+  // flips between the ends of the tie as the wrist moves, and the force does not settle.
+  Scenario s = scenario_of(puma_force("[25, 60, 10, 0, 0, 0]",
+                                      "  duration: 1.5\n  hold: {type: point}\n  fault: {joints: [3], at: 0.3}\n"
+                                      "  strategy: optimal\n  human: {reaction_time: 0.2, time_constant: 0.05}\n"));
+  const ftforce::Result expected = static_result(s);
+  const double scale = expected.jump_at_fault.norm();
+  const sim::Outcome tied = sim::simulate(s);
+  EXPECT_LT((tied.summary.final_jump - v(expected.final_jump)).norm(), 0.02 * scale);
+  s.options.tie_tolerance = 0.0;
+  const sim::Outcome exact = sim::simulate(s);
+  EXPECT_GT((exact.summary.final_jump - v(expected.final_jump)).norm(), 0.1 * scale)
+      << text(exact.summary.final_jump) << " vs " << text(v(expected.final_jump));
 }
 }  // namespace
 

@@ -76,6 +76,11 @@ struct SolverOptions {
   Prefer prefer = Prefer::Robot;
   /// A final jump with norm <= jump_tolerance * (1 + |F| + |dF0|) counts as zero.
   double jump_tolerance = 1e-9;
+  /// Strategy::Optimal: final jumps within tie_tolerance * (1 + |F| + |dF0|) of the least
+  /// one count as equally small when choosing who gives way. Without it the exact
+  /// lexicographic choice can jump between the ends of a near-tie as the pose moves by
+  /// 1e-8 rad (docs/architecture.md). 0: exact ties only. >= 0, finite.
+  double tie_tolerance = 1e-7;
   /// Iteration cap of each bounded least-squares stage; <= 0 chooses a default.
   int max_iterations = 0;
   /// Use the fast paths (normal equations where well conditioned, see solver.cpp; the rank
@@ -203,6 +208,12 @@ class Solver {
   bool optimal_robot_route(std::uint32_t locked) noexcept;
   bool optimal_human_route() noexcept;
   void optimal_stages(std::uint32_t locked, bool& capped, int& iterations) noexcept;
+  // Stages 2 and 3 from stage 1's answer y1_, with the equality and bounds already in problem_.
+  void later_stages(bool stage3_implied, bool& capped, int& iterations) noexcept;
+  // Pivoted Gram-Schmidt on the rows of stage 1's matrix over the variables not in `fixed`:
+  // fills tie_rows_ with the rows that stay independent beyond the tie tolerance; returns
+  // true when a row was dropped that is not dependent to rounding (a near-tie).
+  bool independent_rows(std::uint32_t fixed) noexcept;
   void finish(Result& out) noexcept;
   void compute_gravity() const noexcept;
 
@@ -252,6 +263,13 @@ class Solver {
   bvls::Workspace bvls_ws_;
   bvls::Result bvls_result_;
   bvls::Vector x_stage_;                   // start point of each lexicographic stage
+  bvls::Vector y1_;                        // stage 1's answer (scaled)
+  bvls::Matrix stage1_c_;                  // stage 1's C and d: the jump of any answer
+  bvls::RowVector stage1_d_;
+  bvls::Matrix tie_work_;                  // independent_rows' scratch (m x n)
+  std::array<int, kMaxTask> tie_rows_{};   // rows kept by independent_rows, in pivot order
+  int tie_row_count_ = 0;
+  bvls::RowVector tie_residual_;           // stage 1's residual at the tied answer
   bvls::Vector scale_;                     // column scaling of the variables, x = scale .* y
   bvls::Vector x_opt_;                     // the optimum [U; dh] of the last optimal solve
   bvls::Vector lo_, hi_;                   // bounds of y = [U; dh] / scale (optimal)

@@ -113,7 +113,8 @@ class Solver:
                  joints: Optional[Joints] = (0, 1, 2), frame: str = "tool",
                  torque_limits: Union[None, str, Tuple[ArrayLike, ArrayLike]] = None, gravity: bool = True,
                  prefer: str = "robot", weights: None = None, *, rank_tolerance: float = 1e-10,
-                 jump_tolerance: float = 1e-9, max_iterations: int = 0, fast_paths: bool = True) -> None: ...
+                 jump_tolerance: float = 1e-9, tie_tolerance: float = 1e-7, max_iterations: int = 0,
+                 fast_paths: bool = True) -> None: ...
     @property
     def chain(self) -> Chain: ...
     @property

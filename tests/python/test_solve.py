@@ -231,6 +231,25 @@ def test_solver_options_and_state():
     assert s2.motor_torque_bounded
 
 
+def test_tie_tolerance_keeps_the_least_human_change_at_a_tilted_case2():
+    """Case II, joint 3 locked, the tool turned by 1e-8 rad: the exact lexicographic optimum
+    (tie_tolerance=0) jumps to an end of the near-tie (fy = +-20 N), the default keeps the
+    human's force (fy = 10 N) at a jump within the tolerance."""
+    chain = ftforce.robot("puma560")
+    q = np.radians([25, 60, 10, 0, 0, 0])
+    q[3] = 1e-8
+    state = dict(manipulator_force=[45, 70, 5], human_force=[5, 10, 5], human_min=[-20] * 3,
+                 human_max=[20] * 3, faults=2, strategy="optimal")
+    exact = ftforce.Solver(chain, tie_tolerance=0.0).solve(q, **state)
+    tied = ftforce.Solver(chain).solve(q, **state)
+    assert abs(exact.human_force[1]) == pytest.approx(20.0, abs=1e-6)
+    assert tied.human_force[1] == pytest.approx(10.0, abs=1e-9)
+    assert exact.final_jump_norm <= tied.final_jump_norm <= exact.final_jump_norm + 1e-7 * 160
+    for bad in (-1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="tie_tolerance"):
+            ftforce.Solver(chain, tie_tolerance=bad)
+
+
 def test_batch_releases_the_gil():
     # While one Python thread runs a long batch, the main thread keeps running Python code:
     # some of its clock readings fall inside the batch (none could, were the GIL held).
