@@ -965,9 +965,24 @@ void Parser::parse_simulation(const Item& item, Scenario& s) {
   }
   if (std::optional<Item> controller = find(item, "controller")) {
     expect_map(*controller, "a map such as {gravity_compensation: true, ramp: 0.0}");
-    check_keys(*controller, {"gravity_compensation", "ramp", "null_space", "null_stiffness", "null_damping"});
+    check_keys(*controller, {"gravity_compensation", "ramp", "rate", "null_space", "null_stiffness", "null_damping"});
     if (std::optional<Item> g = find(*controller, "gravity_compensation")) out.controller.gravity_compensation = boolean(*g);
     if (std::optional<Item> r = find(*controller, "ramp")) out.controller.ramp = duration(*r, true);
+    if (std::optional<Item> r = find(*controller, "rate")) {
+      out.controller.rate = number(*r);
+      const double steps = 1.0 / (out.controller.rate * out.timestep);  // timesteps per control step
+      if (!(out.controller.rate > 0.0) || !std::isfinite(out.controller.rate)) {
+        fail(*r, "must be > 0 Hz, got " + number_text(out.controller.rate));
+      }
+      if (steps < 1.0 - 1e-9) {
+        fail(*r, number_text(out.controller.rate) + " Hz is faster than the physics (timestep " +
+                     number_text(out.timestep) + " s: at most " + number_text(1.0 / out.timestep) + " Hz)");
+      }
+      if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
+        fail(*r, "1 / rate = " + number_text(1.0 / out.controller.rate) + " s is not a whole number of timesteps (" +
+                     number_text(out.timestep) + " s)");
+      }
+    }
     if (std::optional<Item> ns = find(*controller, "null_space")) out.controller.null_space = boolean(*ns) ? 1 : 0;
     if (std::optional<Item> k = find(*controller, "null_stiffness")) {
       out.controller.null_stiffness = number(*k);

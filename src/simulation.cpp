@@ -215,6 +215,13 @@ void check(const Settings& s, const Chain& chain, const ForceTask& task) {
   if (!(s.timestep > 0.0) || !std::isfinite(s.timestep)) bad("timestep must be > 0 s");
   if (!(s.duration > 0.0) || !std::isfinite(s.duration)) bad("duration must be > 0 s");
   if (s.duration / s.timestep > 1.0e7) bad("duration / timestep exceeds 1e7 steps");
+  if (s.controller.rate != 0.0) {
+    const double steps = 1.0 / (s.controller.rate * s.timestep);
+    if (!(s.controller.rate > 0.0) || !std::isfinite(s.controller.rate) || steps < 1.0 - 1e-9 ||
+        std::abs(steps - std::round(steps)) > 1e-9 * steps) {
+      bad("controller.rate must be > 0 Hz with 1 / rate a whole number of timesteps");
+    }
+  }
   if (s.fault.joints.empty()) bad("fault.joints is empty");
   for (int j : s.fault.joints.joints()) {
     if (std::find(task.joints.begin(), task.joints.end(), j) == task.joints.end()) {
@@ -338,6 +345,11 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
   const auto is_faulted = [&](int j) { return s.fault.joints.contains(j); };
   const double t_detect = s.fault.at + s.detection_delay;
   const std::size_t steps = static_cast<std::size_t>(std::llround(s.duration / s.timestep));
+  // Timesteps per control step: the Solver runs on the first compensating step and every
+  // `control_every` after it; its answer is held in between (a digital controller's hold).
+  const std::size_t control_every =
+      s.controller.rate > 0.0 ? static_cast<std::size_t>(std::llround(1.0 / (s.controller.rate * s.timestep))) : 1;
+  std::size_t compensating_steps = 0;
   out.samples.reserve(steps);
 
   Eigen::MatrixXd jacp(3, n), jacr(3, n), j6(6, n);
@@ -374,7 +386,7 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
     }
     const Eigen::VectorXd g = gravity_comp ? gravity_of(q) : Eigen::VectorXd::Zero(n);
     const bool compensating = t >= t_detect - 1e-12;
-    if (compensating) {
+    if (compensating && compensating_steps++ % control_every == 0) {
       control_state.q = q;
       Status st = control.set_state(control_state);
       if (static_cast<int>(st) >= 0) st = control.solve(s.fault.joints, s.strategy, result);

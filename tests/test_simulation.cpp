@@ -280,6 +280,35 @@ TEST(Simulation, AWallHoldsAPushAndJumpsByDF0) {
   EXPECT_LT((o.summary.final_jump - v(r.final_jump)).norm(), 0.05 * scale);
 }
 
+TEST(Simulation, TheControllerRateHoldsTheSolversAnswerBetweenItsSteps) {
+  REQUIRE_MUJOCO();
+  // Without gravity the healthy joints' torque is tau + U: it changes only when the Solver
+  // runs. At 250 Hz on a 1 ms step it is constant over blocks of 4 steps from the detection
+  // on, and still settles at the strategy's final jump; at the default it moves every step.
+  Scenario s = scenario_of(case_two("task_torque_loss", false));
+  s.simulation->controller.gravity_compensation = false;
+  const ftforce::Result expected = static_result(s);
+  const auto changes = [](const sim::Outcome& o, std::size_t from) {
+    std::vector<std::size_t> at;
+    for (std::size_t i = from + 1; i < o.samples.size(); ++i) {
+      if (o.samples[i].torque[0] != o.samples[i - 1].torque[0]) at.push_back(i);
+    }
+    return at;
+  };
+  const sim::Outcome every = sim::simulate(s);
+  s.simulation->controller.rate = 250.0;
+  const sim::Outcome slow = sim::simulate(s);
+  const auto detect = static_cast<std::size_t>(std::llround((s.simulation->fault.at + s.simulation->detection_delay) / s.simulation->timestep));
+  const std::vector<std::size_t> fast_changes = changes(every, detect + 1);
+  const std::vector<std::size_t> slow_changes = changes(slow, detect);
+  ASSERT_GT(slow_changes.size(), 10u);
+  for (const std::size_t i : slow_changes) EXPECT_EQ((i - detect) % 4, 0u) << i;
+  EXPECT_GT(fast_changes.size(), 2 * slow_changes.size());
+  const double scale = expected.jump_at_fault.norm();
+  EXPECT_LT((slow.summary.final_jump - v(expected.final_jump)).norm(), 0.02 * scale);
+  EXPECT_LT((slow.summary.final_jump - every.summary.final_jump).norm(), 0.02 * scale);
+}
+
 TEST(Simulation, IsDeterministic) {
   REQUIRE_MUJOCO();
   const Scenario s = scenario_of(case_two("brake", true, "optimal"));
@@ -343,6 +372,9 @@ TEST(SimulationScenario, EveryBadKeyOrValueIsOneLineNamingIt) {
       {"  fault: {joints: [2]}\n  human: {reaction: 0.2}\n", "simulation.human.reaction: unknown key"},
       {"  fault: {joints: [2]}\n  human: {time_constant: -1}\n", "simulation.human.time_constant: must be >= 0 s"},
       {"  fault: {joints: [2]}\n  controller: {ramp: fast}\n", "simulation.controller.ramp: expected a number"},
+      {"  fault: {joints: [2]}\n  controller: {rate: 0}\n", "simulation.controller.rate: must be > 0 Hz"},
+      {"  fault: {joints: [2]}\n  controller: {rate: 2000}\n", "simulation.controller.rate: 2000 Hz is faster than the physics"},
+      {"  fault: {joints: [2]}\n  controller: {rate: 300}\n", "is not a whole number of timesteps (0.001 s)"},
       {"  fault: {joints: [2]}\n  controller: {gravity_compensation: 1.5}\n", "expected true or false"},
   };
   for (const Bad& b : bad) {

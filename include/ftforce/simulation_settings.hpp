@@ -60,6 +60,10 @@ struct Controller {
   bool gravity_compensation = true;
   /// s over which the compensating torque U is ramped in (0: at once).
   double ramp = 0.0;
+  /// Hz at which the controller's Solver runs (its U and human target are held between
+  /// calls); 1 / rate must be a whole number of timesteps. 0: every timestep (1 kHz at the
+  /// default timestep). G(q) and the joint-level PD terms act every timestep.
+  double rate = 0.0;
   /// Null-space stabilisation of a redundant task: -1 on for redundant tasks (the default),
   /// 0 off, 1 on.
   int null_space = -1;
