@@ -934,7 +934,8 @@ void Parser::parse_simulation(const Item& item, Scenario& s) {
   if (out.fault.joints.size() >= static_cast<int>(s.task.joints.size())) {
     fail(joints, "every task joint fails: nothing is left to compensate");
   }
-  if (std::optional<Item> at = find(fault, "at")) out.fault.at = duration(*at, true);
+  // > 0: the force before the fault is read on the steps before it.
+  if (std::optional<Item> at = find(fault, "at")) out.fault.at = duration(*at, false);
   if (out.fault.at >= out.duration) {
     fail(find(fault, "at") ? find(fault, "at")->line : fault.line, fault.path + ".at",
          "the fault at " + number_text(out.fault.at) + " s must come before the end (duration " +

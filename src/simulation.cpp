@@ -228,7 +228,7 @@ void check(const Settings& s, const Chain& chain, const ForceTask& task) {
       bad("fault joint " + std::to_string(j + 1) + " is not a task joint");
     }
   }
-  if (!(s.fault.at >= 0.0) || s.fault.at >= s.duration) bad("fault.at must lie in [0, duration)");
+  if (!(s.fault.at > 0.0) || s.fault.at >= s.duration) bad("fault.at must lie in (0, duration)");
   if (s.hold.type == HoldType::Point && task_has_moments(task)) {
     bad("hold: point transmits no moment, and the task has moment components (use hold: weld)");
   }

@@ -366,6 +366,7 @@ TEST(SimulationScenario, EveryBadKeyOrValueIsOneLineNamingIt) {
       {"  fault: {joints: [1, 2, 3]}\n", "every task joint fails"},
       {"  fault: {joints: [2], kind: snap}\n", "simulation.fault.kind: unknown fault kind 'snap'"},
       {"  fault: {joints: [2], at: 3}\n", "simulation.fault.at: the fault at 3 s must come before the end"},
+      {"  fault: {joints: [2], at: 0}\n", "simulation.fault.at: must be > 0 s"},
       {"  fault: {joints: [2], brake: {stiffness: 1}}\n", "only kind: brake has a brake"},
       {"  fault: {joints: [2]}\n  detection_delay: -0.1\n", "simulation.detection_delay: must be >= 0 s"},
       {"  fault: {joints: [2]}\n  strategy: robot\n", "simulation.strategy: unknown strategy 'robot'"},
