@@ -149,6 +149,15 @@ Frame parse_frame(const std::string& text) {
   throw UsageError("--frame '" + text + "' is not one of: base, tool");
 }
 
+void add_format_option(CLI::App& sub, std::string& format, const std::vector<std::string>& formats) {
+  std::string names;
+  for (const std::string& f : formats) names += (names.empty() ? "" : "|") + f;
+  sub.add_option("--format", format, "Output format")
+      ->check(CLI::IsMember(formats))
+      ->type_name(names)
+      ->capture_default_str();
+}
+
 void add_output_option(CLI::App& sub, std::string& path) {
   // An empty --output '' would otherwise mean standard output without saying so.
   const CLI::Validator not_empty(

@@ -97,6 +97,8 @@ void add_frame_option(CLI::App& sub, std::string& frame);
 [[nodiscard]] Frame parse_frame(const std::string& text);
 /// Adds `--output PATH` to `sub` (absent or "-": standard output; an empty PATH is an error).
 void add_output_option(CLI::App& sub, std::string& path);
+/// Adds `--format F`, F one of `formats` (the first is the help's default when `format` holds it).
+void add_format_option(CLI::App& sub, std::string& format, const std::vector<std::string>& formats);
 
 /// Output written piece by piece to `path` (empty or "-": standard output). A regular file,
 /// new or existing, gets a temporary file in its folder, renamed over it by commit() (a

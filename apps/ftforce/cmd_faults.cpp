@@ -36,10 +36,7 @@ void register_faults(CLI::App& app, CommandRunner& run) {
       ->type_name("SCENARIO.yaml");
   sub->add_option("--up-to", options->up_to, "Every set of 1..K locked task joints instead of the scenario's faults")
       ->type_name("K");
-  sub->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"table", "json", "csv"}))
-      ->type_name("table|json|csv")
-      ->capture_default_str();
+  add_format_option(*sub, options->format, {"table", "json", "csv"});
   add_output_option(*sub, options->output);
   sub->add_flag("--strict", options->strict,
                 "A manipulator.force the arm cannot make at this pose is an error (as on_unreachable: error)");

@@ -34,10 +34,7 @@ void register_simulate(CLI::App& app, CommandRunner& run) {
   sub->add_option("scenario", options->scenario, "Scenario file with a simulation: section (docs/simulation.md)")
       ->required()
       ->type_name("SCENARIO.yaml");
-  sub->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"csv", "json"}))
-      ->type_name("csv|json")
-      ->capture_default_str();
+  add_format_option(*sub, options->format, {"csv", "json"});
   add_output_option(*sub, options->output);
   sub->add_flag("--summary", options->summary,
                 "Print the summary only (jumps at the fault and at the end beside the static model's)");

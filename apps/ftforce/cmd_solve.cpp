@@ -46,10 +46,7 @@ void register_solve(CLI::App& app, CommandRunner& run) {
   sub->add_option("scenario", options->scenario, "Scenario file (YAML, docs/scenario-format.md)")
       ->required()
       ->type_name("SCENARIO.yaml");
-  sub->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"table", "json", "csv"}))
-      ->type_name("table|json|csv")
-      ->capture_default_str();
+  add_format_option(*sub, options->format, {"table", "json", "csv"});
   add_output_option(*sub, options->output);
   sub->add_flag("--strict", options->strict,
                 "A manipulator.force the arm cannot make at this pose is an error (exit 2), not a warning "

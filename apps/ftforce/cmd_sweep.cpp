@@ -155,10 +155,7 @@ void register_sweep(CLI::App& app, CommandRunner& run) {
   sub->add_option("--seed", options->seed, "Seed of --samples (default 0)")->type_name("S");
   sub->add_option("--path", options->path, "CSV of poses: header q1,...,qn (optionally t first)")->type_name("FILE.csv");
   sub->add_flag("--per-fault", options->per_fault, "One row per (pose, fault set)");
-  sub->add_option("--format", options->format, "Output format")
-      ->check(CLI::IsMember({"csv", "json"}))
-      ->type_name("csv|json")
-      ->capture_default_str();
+  add_format_option(*sub, options->format, {"csv", "json"});
   add_output_option(*sub, options->output);
   sub->add_option("--threads", options->threads, "Worker threads (default: the machine's cores)")
       ->check(CLI::PositiveNumber)
