@@ -77,6 +77,14 @@ struct Case {
   int joint;  // 1-based
 };
 
+// A task torque loss of `joint` (1-based) at 0.3 s under a point hold, with a quick human
+// (0.2 s reaction, 0.05 s time constant): 1.5 s are enough to settle.
+std::string settling_section(int joint, const std::string& strategy) {
+  return "  duration: 1.5\n  hold: {type: point}\n  fault: {joints: [" + std::to_string(joint) +
+         "], at: 0.3, kind: task_torque_loss}\n  strategy: " + strategy +
+         "\n  human: {reaction_time: 0.2, time_constant: 0.05}\n";
+}
+
 TEST(Simulation, PumaTaskTorqueLossJumpsByDF0AndSettlesAtEachStrategysFinalJump) {
   REQUIRE_MUJOCO();
   // The paper's Case II (q5 = 0: point hold), and other poses and faults of joints 1-3.
@@ -88,10 +96,7 @@ TEST(Simulation, PumaTaskTorqueLossJumpsByDF0AndSettlesAtEachStrategysFinalJump)
       // Case II with joint 3 locked under optimal has a near-tie (the human's fy and joint 1
       // trade off): it settles because the Solver's tie tolerance keeps the controller's
       // target from flipping between fy = +20 and -20 N as the wrist moves by 1e-8 rad.
-      const Scenario s = scenario_of(puma_force(
-          c.q, "  duration: 1.5\n  hold: {type: point}\n  fault: {joints: [" + std::to_string(c.joint) +
-                   "], at: 0.3, kind: task_torque_loss}\n  strategy: " + strategy +
-                   "\n  human: {reaction_time: 0.2, time_constant: 0.05}\n"));
+      const Scenario s = scenario_of(puma_force(c.q, settling_section(c.joint, strategy)));
       const ftforce::Result expected = static_result(s);
       const sim::Outcome o = sim::simulate(s);
       const double scale = expected.jump_at_fault.norm();
@@ -110,9 +115,7 @@ TEST(Simulation, CaseTwoJointThreeSettlesOnlyWithTheTieTolerance) {
   REQUIRE_MUJOCO();
   // The near-tie above, with the exact lexicographic optimum (tie_tolerance 0): its target
   // flips between the ends of the tie as the wrist moves, and the force does not settle.
-  Scenario s = scenario_of(puma_force("[25, 60, 10, 0, 0, 0]",
-                                      "  duration: 1.5\n  hold: {type: point}\n  fault: {joints: [3], at: 0.3}\n"
-                                      "  strategy: optimal\n  human: {reaction_time: 0.2, time_constant: 0.05}\n"));
+  Scenario s = scenario_of(puma_force("[25, 60, 10, 0, 0, 0]", settling_section(3, "optimal")));
   const ftforce::Result expected = static_result(s);
   const double scale = expected.jump_at_fault.norm();
   const sim::Outcome tied = sim::simulate(s);
