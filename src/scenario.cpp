@@ -1025,7 +1025,7 @@ Scenario Parser::parse(const std::string& yaml_text) {
   root.line = root.key_line = 0;
   const std::vector<std::string> top = {"robot",  "angle_unit", "q",          "task",   "manipulator",
                                         "human",  "faults",     "strategies", "prefer", "gravity",
-                                        "on_unreachable", "simulation"};
+                                        "on_unreachable", "tie_tolerance", "simulation"};
   if (count.documents == 0 || root.node.IsNull()) {
     fail(0, "", "the scenario is empty; it needs the keys robot, angle_unit, q, manipulator, human, faults");
   }
@@ -1087,6 +1087,10 @@ Scenario Parser::parse(const std::string& yaml_text) {
     if (std::find(s.strategies.begin(), s.strategies.end(), Strategy::Optimal) == s.strategies.end()) {
       s.warnings.push_back("prefer: has no effect: it only steers the optimal strategy, which strategies does not list");
     }
+  }
+  if (std::optional<Item> tie = find(root, "tie_tolerance")) {
+    s.options.tie_tolerance = number(*tie);
+    if (!(s.options.tie_tolerance >= 0.0)) fail(*tie, "must be >= 0 (0: exact ties only), got " + number_text(s.options.tie_tolerance));
   }
   if (std::optional<Item> gravity = find(root, "gravity")) {
     s.options.gravity = boolean(*gravity);

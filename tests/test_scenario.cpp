@@ -311,6 +311,8 @@ std::vector<BadScenario> bad_scenarios() {
       {"UnknownAngleUnit", edit("angle_unit: deg", "angle_unit: degrees"), 2, "angle_unit",
        {"unknown angle unit 'degrees'", "did you mean 'deg'"}},
       {"UnknownPrefer", kBase + "prefer: machine\n", 15, "prefer", {"unknown prefer value 'machine'"}},
+      {"NegativeTieTolerance", kBase + "tie_tolerance: -1e-7\n", 15, "tie_tolerance", {"must be >= 0"}},
+      {"InfiniteTieTolerance", kBase + "tie_tolerance: .inf\n", 15, "tie_tolerance", {"finite"}},
       {"GravityNotBoolean", kBase + "gravity: 'yes'\n", 15, "gravity", {"expected true or false"}},
       {"GravityWithoutMasses",
        "robot: planar3\nangle_unit: deg\nq: [25, 90, 80]\nmanipulator: {force: [45, 70, 0]}\n"
@@ -633,6 +635,12 @@ TEST(ScenarioParse, TorqueLimitNoneAndHumanLimitNone) {
   EXPECT_TRUE(s.options.no_torque_limits);
   EXPECT_TRUE(std::isinf(s.state.human_max[0]) && s.state.human_max[0] > 0);
   EXPECT_TRUE(std::isinf(s.state.human_min[2]) && s.state.human_min[2] < 0);
+}
+
+TEST(ScenarioParse, TieToleranceReachesTheSolver) {
+  EXPECT_EQ(parse(kBase).options.tie_tolerance, SolverOptions{}.tie_tolerance);
+  EXPECT_EQ(parse(kBase + "tie_tolerance: 0\n").options.tie_tolerance, 0.0);
+  EXPECT_EQ(parse(kBase + "tie_tolerance: 1e-5\n").options.tie_tolerance, 1e-5);
 }
 
 TEST(ScenarioParse, PreferWithoutOptimalWarns) {
