@@ -1,6 +1,7 @@
 // tests/test_optimal.cpp — Strategy::Optimal: never worse than the paper's strategies,
 // KKT certificate of Eq. (32) under the human's and the motors' limits, bounds, and the
 // lexicographic choice against brute-force enumeration of active sets on small problems.
+#include "counting_heap.hpp"  // the counters only (the replacements live in test_bvls.cpp)
 #include "support/brute_force.hpp"
 #include "support/cooperation.hpp"
 
@@ -312,13 +313,18 @@ TEST(Optimal, ANearTieIsBrokenByTheHumansLeastChangeOnBothSidesOfIt) {
   }
   // Every joint moved at random by about 2e-8 rad, the jitter of a held wrist in the
   // simulation: the same answer each time, never a larger human change than the exact one.
+  // The tie's own work is on the real-time path: no heap call in the tied solves.
   test::Rng rng = test::make_rng("Optimal.NearTie");
   for (int i = 0; i < 500; ++i) {
     Cooperation moved = state;
     for (int j = 0; j < 6; ++j) moved.q[j] += test::detail::uniform(rng, -4e-8, 4e-8);
     Result e, t;
     exact.solve(moved, joint3, Strategy::Optimal, e);
+    ftforce::heap::calls = 0;
+    ftforce::heap::counting = true;
     tied.solve(moved, joint3, Strategy::Optimal, t);
+    ftforce::heap::counting = false;
+    EXPECT_EQ(ftforce::heap::calls.load(), 0) << i;
     const double tie = tied.options().tie_tolerance * (1.0 + tied.task_force().norm() + t.jump_at_fault_norm);
     EXPECT_NEAR(t.human_force[1], 10.0, 1e-9) << i;
     EXPECT_LE(t.human_change.norm(), e.human_change.norm() + 1e-9) << i;
