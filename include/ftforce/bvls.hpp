@@ -426,12 +426,34 @@ class ActiveSetSolver {
     n_ = pb_.C.cols();
     m_ = pb_.C.rows();
     me_ = pb_.E.rows();
-    c_norm_ = pb_.C.norm();
-    if constexpr (!Reference) {
-      for (Index j = 0; j < n_; ++j)
-        c_col_norm_[static_cast<std::size_t>(j)] = column_norm(pb_.C.data() + j * m_, static_cast<int>(m_));
-    }
     d_norm_ = pb_.d.norm();
+    if constexpr (!Reference) {
+      // One pass over C gives its column norms, ||C||_F (the same sum, in column order:
+      // equal to Eigen's norm() up to rounding) and the finiteness of C and d: a finite
+      // sum of squares has finite terms (NaN and inf propagate), and only a sum that
+      // overflowed or is not finite needs the entry-by-entry test.  The zero columns (the
+      // later stages' C selects one block) are marked so that the residual and the
+      // gradient skip them; the norm is 0 also for tiny entries whose squares underflow,
+      // so those columns are checked entry by entry.
+      const double* c = pb_.C.data();
+      double total = 0.0;
+      for (Index j = 0; j < n_; ++j) {
+        const double* cj = c + j * m_;
+        double s = 0.0;
+        for (Index i = 0; i < m_; ++i) s += cj[i] * cj[i];
+        total += s;
+        const auto ju = static_cast<std::size_t>(j);
+        c_col_norm_[ju] = std::sqrt(s);
+        bool zero = s == 0.0;
+        for (Index i = 0; i < m_ && zero; ++i) zero = cj[i] == 0.0;
+        c_zero_col_[ju] = zero;
+      }
+      c_norm_ = std::sqrt(total);
+      if (!std::isfinite(total) && !all_finite(c, pb_.C.size())) return mark_invalid(res);
+      if (!std::isfinite(d_norm_) && !all_finite(pb_.d.data(), pb_.d.size())) return mark_invalid(res);
+    } else {
+      c_norm_ = pb_.C.norm();
+    }
     equilibrate_rows();
     if (!start_is_feasible(x0)) {
       mark_invalid(res);
@@ -510,10 +532,9 @@ class ActiveSetSolver {
       if (!pb_.C.allFinite() || !pb_.d.allFinite() || !x0.allFinite() || !pb_.f.allFinite()) return false;
       if (pb_.E.rows() > 0 && !pb_.E.allFinite()) return false;
     } else {
-      // One branch-free pass per array (Eigen's allFinite tests every entry in turn).
-      if (!all_finite(pb_.C.data(), pb_.C.size()) || !all_finite(pb_.d.data(), pb_.d.size()) ||
-          !all_finite(x0.data(), x0.size()) || !all_finite(pb_.f.data(), pb_.f.size()))
-        return false;
+      // One branch-free pass per array (Eigen's allFinite tests every entry in turn).  C and
+      // d are checked by run() through the norms it needs anyway.
+      if (!all_finite(x0.data(), x0.size()) || !all_finite(pb_.f.data(), pb_.f.size())) return false;
       if (pb_.E.rows() > 0 && !all_finite(pb_.E.data(), pb_.E.size())) return false;
     }
     for (Index j = 0; j < n; ++j) {
@@ -742,7 +763,7 @@ class ActiveSetSolver {
       for (Index i = 0; i < m_; ++i) r[i] = -pb_.d[i];
       for (Index j = 0; j < n_; ++j) {
         const double xj = ws_.x[j];
-        if (xj == 0.0) continue;
+        if (xj == 0.0 || c_zero_col_[static_cast<std::size_t>(j)]) continue;  // adds exact zeros
         const double* cj = c + j * ld;
         for (Index i = 0; i < m_; ++i) r[i] += cj[i] * xj;
       }
@@ -769,13 +790,11 @@ class ActiveSetSolver {
       const int nf = static_cast<int>(nf_), m = static_cast<int>(m_), er = static_cast<int>(eq_rank_);
       const int nzi = static_cast<int>(nz);
       for (int i = 0; i < m; ++i) K.rhs[i] = -ws_.r[i];
-      // C_F (m x nf) into ls; a row that is zero on the free set gives a zero row of a.
+      // C_F (m x nf) into ls, where C_F Z is formed from it (without equalities a = C_F is
+      // read from C itself, see a_column); a row that is zero on the free set gives a zero
+      // row of a.
       int nonzero_rows = 0;
-      for (int k = 0; k < nf; ++k) {
-        const double* cj = pb_.C.data() + ws_.free_idx[static_cast<std::size_t>(k)] * m;
-        double* lk = K.ls + k * kLd;
-        for (int i = 0; i < m; ++i) lk[i] = cj[i];
-      }
+      if (me_ > 0) load_cf();
       bool zero_row[kMaxRows];
       for (int i = 0; i < m && me_ > 0; ++i) {  // used only to form C_F Z
         bool z = true;
@@ -895,6 +914,24 @@ class ActiveSetSolver {
     ws_.y = ws_.ls_qr.colsPermutation() * ws_.w;
   }
 
+  // Kernel path: C_F (m x nf) into kernel.ls.
+  void load_cf() noexcept {
+    auto& K = ws_.kernel;
+    const int nf = static_cast<int>(nf_), m = static_cast<int>(m_);
+    for (int k = 0; k < nf; ++k) {
+      const double* cj = pb_.C.data() + ws_.free_idx[static_cast<std::size_t>(k)] * m;
+      double* lk = K.ls + k * kLd;
+      for (int i = 0; i < m; ++i) lk[i] = cj[i];
+    }
+  }
+
+  // Column j of the reduced least-squares matrix a: kernel.ls, or without equalities
+  // (a = C_F) C's own column, so the unpivoted paths need no copy of C_F.
+  const double* a_column(int j) const noexcept {
+    if (me_ == 0) return pb_.C.data() + ws_.free_idx[static_cast<std::size_t>(j)] * m_;
+    return ws_.kernel.ls + j * kLd;
+  }
+
   // Kernel path of min_norm_least_squares on kernel.ls (m x k), right-hand side
   // kernel.rhs; writes y into kernel.v[eq_rank_ .. eq_rank_ + k).  Same rank
   // decision and minimum-norm completion as the reference.
@@ -914,6 +951,7 @@ class ActiveSetSolver {
     if (!(a_max > tol)) return;
     if (k > m && wide_min_norm(k, tol)) return;
     if (k <= m && tall_full_rank(k, tol)) return;
+    if (me_ == 0) load_cf();  // the pivoted QR works in place on a copy
 
     colpiv_qr(K.ls, m, k, K.ls_tau, K.ls_perm, K.norm_upd, K.norm_dir, true);
     const int r = kernel_rank(K.ls, std::min(m, k), tol);
@@ -951,9 +989,9 @@ class ActiveSetSolver {
     auto& K = ws_.kernel;
     const int m = static_cast<int>(m_);
     double* t = K.mn;  // a^T, k x m
-    for (int i = 0; i < m; ++i) {
-      double* col = t + i * kLd;
-      for (int c = 0; c < k; ++c) col[c] = K.ls[c * kLd + i];
+    for (int c = 0; c < k; ++c) {
+      const double* ac = a_column(c);
+      for (int i = 0; i < m; ++i) t[i * kLd + c] = ac[i];
     }
     householder_qr(t, k, m, K.mn_tau);  // full row rank: the row order does not matter
     for (int i = 0; i < m; ++i)
@@ -978,7 +1016,7 @@ class ActiveSetSolver {
     const int m = static_cast<int>(m_);
     double* t = K.mn;
     for (int j = 0; j < k; ++j) {
-      const double* src = K.ls + j * kLd;
+      const double* src = a_column(j);
       double* dst = t + j * kLd;
       for (int i = 0; i < m; ++i) dst[i] = src[i];
     }
@@ -1051,7 +1089,8 @@ class ActiveSetSolver {
       for (Index j = 0; j < n_; ++j) {
         const double* cj = c + j * ld;
         double s = 0.0;
-        for (Index i = 0; i < m_; ++i) s += cj[i] * r[i];
+        if (!c_zero_col_[static_cast<std::size_t>(j)])  // else s = 0 exactly, as the sum gives
+          for (Index i = 0; i < m_; ++i) s += cj[i] * r[i];
         ws_.g[j] = s;
       }
     } else if (m_ > 0) {
@@ -1154,6 +1193,7 @@ class ActiveSetSolver {
   bool factored_ = false;
   double c_norm_ = 0.0, d_norm_ = 0.0;
   std::array<double, kMaxVariables> c_col_norm_{};  // ||C e_j|| (kernel path; C_F's column norms when me = 0)
+  std::array<bool, kMaxVariables> c_zero_col_{};    // C e_j == 0 exactly (kernel path)
 };
 
 template <class Tag, bool Reference = false>
