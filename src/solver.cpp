@@ -66,9 +66,11 @@ struct NoMallocScope {
 // written out for these small sizes (Eigen's dynamic-size LLT and triangular solves cost
 // several times more here). Returns the condition estimate trace(a) * trace(a^-1), or +inf
 // when a pivot is not positive (a is not numerically positive definite).
-template <class Square>
-double spd_inverse(const Square& a, Square& inverse) noexcept {
-  const int k = static_cast<int>(a.rows());
+// The body is instantiated for each k = K (the loops' bounds known at compile time, so they
+// unroll); the arithmetic and its order are the same for every K.
+template <int K, class Square>
+double spd_inverse_fixed(const Square& a, Square& inverse) noexcept {
+  constexpr int k = K;
   double l[kMaxTask][kMaxTask];   // L, lower triangle
   double li[kMaxTask][kMaxTask];  // L^-1, lower triangle
   double trace = 0.0;
@@ -109,12 +111,26 @@ double spd_inverse(const Square& a, Square& inverse) noexcept {
   return std::isfinite(c) && c > 0.0 ? c : kInf;
 }
 
+template <class Square>
+double spd_inverse(const Square& a, Square& inverse) noexcept {
+  static_assert(kMaxTask == 6, "spd_inverse dispatches k = 1..6");
+  switch (a.rows()) {
+    case 1: return spd_inverse_fixed<1>(a, inverse);
+    case 2: return spd_inverse_fixed<2>(a, inverse);
+    case 3: return spd_inverse_fixed<3>(a, inverse);
+    case 4: return spd_inverse_fixed<4>(a, inverse);
+    case 5: return spd_inverse_fixed<5>(a, inverse);
+    case 6: return spd_inverse_fixed<6>(a, inverse);
+    default: return kInf;
+  }
+}
+
 // Inverse of the square matrix `a` (k x k, k <= 6) by LU with partial pivoting, written out
 // for these small sizes. Returns the 1-norm condition number ||a||_1 ||a^-1||_1 of the
 // computed inverse, or +inf when a pivot is zero (a singular).
-template <class Square>
-double square_inverse(const Square& a, Square& inverse) noexcept {
-  const int k = static_cast<int>(a.rows());
+template <int K, class Square>
+double square_inverse_fixed(const Square& a, Square& inverse) noexcept {
+  constexpr int k = K;  // as spd_inverse_fixed: unrolled, same arithmetic for every K
   double lu[kMaxTask][kMaxTask];
   int perm[kMaxTask];
   double a_norm = 0.0;
@@ -167,6 +183,72 @@ double square_inverse(const Square& a, Square& inverse) noexcept {
   }
   const double c = a_norm * inverse_norm;
   return std::isfinite(c) && c > 0.0 ? c : kInf;
+}
+
+template <class Square>
+double square_inverse(const Square& a, Square& inverse) noexcept {
+  switch (a.rows()) {
+    case 1: return square_inverse_fixed<1>(a, inverse);
+    case 2: return square_inverse_fixed<2>(a, inverse);
+    case 3: return square_inverse_fixed<3>(a, inverse);
+    case 4: return square_inverse_fixed<4>(a, inverse);
+    case 5: return square_inverse_fixed<5>(a, inverse);
+    case 6: return square_inverse_fixed<6>(a, inverse);
+    default: return kInf;
+  }
+}
+
+// A = J J^T for J (M x nt, column-major, leading dimension M) into a (M x M, leading
+// dimension M), the sum over J's columns in order; M known at compile time so the M x M
+// accumulation unrolls (Eigen's product of these small dynamic-size matrices costs more).
+template <int M>
+void gram_by_rows(const double* j, int nt, double* a) noexcept {
+  double acc[M][M] = {};
+  for (int c = 0; c < nt; ++c) {
+    const double* jc = j + c * M;
+    for (int c2 = 0; c2 < M; ++c2)
+      for (int r = 0; r < M; ++r) acc[c2][r] += jc[r] * jc[c2];
+  }
+  for (int c2 = 0; c2 < M; ++c2)
+    for (int r = 0; r < M; ++r) a[c2 * M + r] = acc[c2][r];
+}
+
+// P = A^-1 J for A^-1 (M x M) and J (M x nt), both column-major with leading dimension M.
+template <int M>
+void solve_by_rows(const double* ai, const double* j, int nt, double* p) noexcept {
+  for (int c = 0; c < nt; ++c) {
+    double acc[M] = {};
+    for (int l = 0; l < M; ++l) {
+      const double jl = j[c * M + l];
+      for (int i = 0; i < M; ++i) acc[i] += ai[l * M + i] * jl;
+    }
+    for (int i = 0; i < M; ++i) p[c * M + i] = acc[i];
+  }
+}
+
+// The two above for M = rows (1..kMaxTask); false for any other size.
+bool gram_by_rows(int rows, const double* j, int nt, double* a) noexcept {
+  switch (rows) {
+    case 1: gram_by_rows<1>(j, nt, a); return true;
+    case 2: gram_by_rows<2>(j, nt, a); return true;
+    case 3: gram_by_rows<3>(j, nt, a); return true;
+    case 4: gram_by_rows<4>(j, nt, a); return true;
+    case 5: gram_by_rows<5>(j, nt, a); return true;
+    case 6: gram_by_rows<6>(j, nt, a); return true;
+    default: return false;
+  }
+}
+
+bool solve_by_rows(int rows, const double* ai, const double* j, int nt, double* p) noexcept {
+  switch (rows) {
+    case 1: solve_by_rows<1>(ai, j, nt, p); return true;
+    case 2: solve_by_rows<2>(ai, j, nt, p); return true;
+    case 3: solve_by_rows<3>(ai, j, nt, p); return true;
+    case 4: solve_by_rows<4>(ai, j, nt, p); return true;
+    case 5: solve_by_rows<5>(ai, j, nt, p); return true;
+    case 6: solve_by_rows<6>(ai, j, nt, p); return true;
+    default: return false;
+  }
 }
 
 bool all_finite(const auto& v) noexcept { return v.allFinite(); }
@@ -321,7 +403,8 @@ double Solver::reduced_condition_number() const noexcept {
 bool Solver::fast_task_pinv() noexcept {
   const bool by_rows = m_ <= nt_;  // J_task (m x nt) of full row rank: A = J J^T
   if (by_rows) {
-    gram_.noalias() = j_task_t_ * j_task_t_.transpose();
+    gram_.resize(m_, m_);  // storage: column-major, leading dimension = rows
+    if (!gram_by_rows(m_, j_task_t_.data(), nt_, gram_.data())) gram_.noalias() = j_task_t_ * j_task_t_.transpose();
   } else {
     gram_.noalias() = j_task_t_.transpose() * j_task_t_;
   }
@@ -329,7 +412,8 @@ bool Solver::fast_task_pinv() noexcept {
   const double margin = kRankMargin * task_.rank_tolerance;
   if (!(c <= kFastCondition && c * margin * margin < 1.0)) return false;
   if (by_rows) {
-    p_.noalias() = gram_inv_ * j_task_t_;  // (J J^T)^-1 J
+    p_.resize(m_, nt_);  // (J J^T)^-1 J
+    if (!solve_by_rows(m_, gram_inv_.data(), j_task_t_.data(), nt_, p_.data())) p_.noalias() = gram_inv_ * j_task_t_;
   } else {
     p_.noalias() = j_task_t_ * gram_inv_;  // J (J^T J)^-1
   }
