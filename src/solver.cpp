@@ -128,8 +128,8 @@ double spd_inverse(const Square& a, Square& inverse) noexcept {
 // Inverse of the square matrix `a` (k x k, k <= 6) by LU with partial pivoting, written out
 // for these small sizes. Returns the 1-norm condition number ||a||_1 ||a^-1||_1 of the
 // computed inverse, or +inf when a pivot is zero (a singular).
-template <int K, class Square>
-double square_inverse_fixed(const Square& a, Square& inverse) noexcept {
+template <int K, class Square, class Inverse>
+double square_inverse_fixed(const Square& a, Inverse& inverse, double& inverse_norm_1) noexcept {
   constexpr int k = K;  // as spd_inverse_fixed: unrolled, same arithmetic for every K
   double lu[kMaxTask][kMaxTask];
   int perm[kMaxTask];
@@ -181,19 +181,21 @@ double square_inverse_fixed(const Square& a, Square& inverse) noexcept {
     }
     inverse_norm = std::max(inverse_norm, column);
   }
+  inverse_norm_1 = inverse_norm;
   const double c = a_norm * inverse_norm;
   return std::isfinite(c) && c > 0.0 ? c : kInf;
 }
 
-template <class Square>
-double square_inverse(const Square& a, Square& inverse) noexcept {
+// Also gives ||a^-1||_1 (inverse_norm_1), valid when the result is finite.
+template <class Square, class Inverse>
+double square_inverse(const Square& a, Inverse& inverse, double& inverse_norm_1) noexcept {
   switch (a.rows()) {
-    case 1: return square_inverse_fixed<1>(a, inverse);
-    case 2: return square_inverse_fixed<2>(a, inverse);
-    case 3: return square_inverse_fixed<3>(a, inverse);
-    case 4: return square_inverse_fixed<4>(a, inverse);
-    case 5: return square_inverse_fixed<5>(a, inverse);
-    case 6: return square_inverse_fixed<6>(a, inverse);
+    case 1: return square_inverse_fixed<1>(a, inverse, inverse_norm_1);
+    case 2: return square_inverse_fixed<2>(a, inverse, inverse_norm_1);
+    case 3: return square_inverse_fixed<3>(a, inverse, inverse_norm_1);
+    case 4: return square_inverse_fixed<4>(a, inverse, inverse_norm_1);
+    case 5: return square_inverse_fixed<5>(a, inverse, inverse_norm_1);
+    case 6: return square_inverse_fixed<6>(a, inverse, inverse_norm_1);
     default: return kInf;
   }
 }
@@ -542,13 +544,12 @@ bool Solver::fast_reduce() noexcept {
     // Square Pk (one fault of a 6-D task on 7 joints, ...): pinv = inverse, by LU, which
     // loses kappa(Pk) and not its square, so it serves up to kappa_1 = 1e8. With
     // kappa_2 <= k kappa_1 and s_min >= 1 / (sqrt(k) ||Pk^-1||_1), the same three tests.
-    gram_k_ = pk_;  // square workspace
-    const double c1 = square_inverse(gram_k_, gram_k_inv_);
+    // Straight into pk_pinv_ (the SVD path overwrites it when this one is not taken).
+    double inverse_norm_1 = 0.0;
+    const double c1 = square_inverse(pk_, pk_pinv_, inverse_norm_1);
     const double c2 = static_cast<double>(h_) * c1;
     if (!(c2 <= kFastConditionLu && c2 * margin < 1.0)) return false;
-    const double inverse_norm_1 = c1 / pk_.cwiseAbs().colwise().sum().maxCoeff();
     if (!(1.0 > floor * std::sqrt(static_cast<double>(h_)) * inverse_norm_1)) return false;
-    pk_pinv_ = gram_k_inv_;
     return true;
   }
   const bool by_columns = h_ <= m_;  // Pk (m x h) of full column rank: G = Pk^T Pk

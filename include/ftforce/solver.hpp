@@ -241,7 +241,7 @@ class Solver {
   int h_ = 0;
   TaskMatrix pk_;                          // m x h, the healthy columns of P
   Eigen::JacobiSVD<TaskMatrix> svd_k_;
-  TaskSquare gram_k_, gram_k_inv_;         // Pk^T Pk (h < m), Pk Pk^T (h > m) or Pk (h = m), and its inverse
+  TaskSquare gram_k_, gram_k_inv_;         // Pk^T Pk (h < m) or Pk Pk^T (h > m), and its inverse
   HealthyPinv pk_pinv_;                    // h x m
   bool pk_fast_ = false;                   // pk_pinv_ came from a fast path (LU / normal equations)
   std::uint32_t reduced_mask_ = 0;         // fault set pk_ / pk_pinv_ belong to
