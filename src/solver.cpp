@@ -557,7 +557,7 @@ bool Solver::fast_reduce() noexcept {
   gram_k_.resize(k, k);
   if (by_columns) {
     gram_k_.noalias() = pk_.transpose() * pk_;
-  } else {
+  } else if (!gram_by_rows(m_, pk_.data(), h_, gram_k_.data())) {  // as P's, fixed m
     gram_k_.noalias() = pk_ * pk_.transpose();
   }
   gram_k_inv_.resize(k, k);
@@ -567,7 +567,15 @@ bool Solver::fast_reduce() noexcept {
   if (by_columns) {
     pk_pinv_.noalias() = gram_k_inv_ * pk_.transpose();  // (Pk^T Pk)^-1 Pk^T
   } else {
-    pk_pinv_.noalias() = pk_.transpose() * gram_k_inv_;  // Pk^T (Pk Pk^T)^-1
+    // Pk^T (Pk Pk^T)^-1 = ((Pk Pk^T)^-1 Pk)^T: spd_inverse's result is exactly symmetric.
+    double t[kMaxTask * kMaxDof];
+    pk_pinv_.resize(h_, m_);
+    if (solve_by_rows(m_, gram_k_inv_.data(), pk_.data(), h_, t)) {
+      for (int i = 0; i < m_; ++i)
+        for (int k2 = 0; k2 < h_; ++k2) pk_pinv_(k2, i) = t[k2 * m_ + i];
+    } else {
+      pk_pinv_.noalias() = pk_.transpose() * gram_k_inv_;
+    }
   }
   return true;
 }
