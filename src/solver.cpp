@@ -365,6 +365,13 @@ Solver::Solver(Chain chain, const ForceTask& task, const SolverOptions& options)
   for (int i = 0; i < nt_; ++i) {
     any_torque_limit_ = any_torque_limit_ || std::isfinite(torque_min_[i]) || std::isfinite(torque_max_[i]);
   }
+  // What "outside a limit" means, per joint, once (set_state and finish test it per call).
+  torque_floor_.resize(nt_);
+  torque_ceiling_.resize(nt_);
+  for (int i = 0; i < nt_; ++i) {
+    torque_floor_[i] = torque_min_[i] - bound_tolerance(torque_min_[i]);
+    torque_ceiling_[i] = torque_max_[i] + bound_tolerance(torque_max_[i]);
+  }
   if (!(options_.jump_tolerance > 0.0)) throw std::invalid_argument("jump_tolerance: must be > 0");
   motor_bounded_ = options_.gravity && chain_.has_inertials();
   gravity_.setZero(nt_);
@@ -510,11 +517,12 @@ Status Solver::set_state(const Cooperation& in) noexcept {
     return Status::InvalidInput;
   }
   // The human must be within the limit before the fault, or no strategy can keep it there.
+  human_floor_.resize(m_);
+  human_ceiling_.resize(m_);
   for (int i = 0; i < m_; ++i) {
-    if (human_force_[i] < human_min_[i] - bound_tolerance(human_min_[i]) ||
-        human_force_[i] > human_max_[i] + bound_tolerance(human_max_[i])) {
-      return Status::InfeasibleBeforeFault;
-    }
+    human_floor_[i] = human_min_[i] - bound_tolerance(human_min_[i]);
+    human_ceiling_[i] = human_max_[i] + bound_tolerance(human_max_[i]);
+    if (human_force_[i] < human_floor_[i] || human_force_[i] > human_ceiling_[i]) return Status::InfeasibleBeforeFault;
   }
   // Motor torques outside their limits before the fault make the optimal problem
   // infeasible; the paper's strategies ignore limits and still answer.
@@ -522,10 +530,7 @@ Status Solver::set_state(const Cooperation& in) noexcept {
   if (any_torque_limit_) {
     for (int c = 0; c < nt_; ++c) {
       const double motor = gravity_[c] + tau_[c];
-      if (motor < torque_min_[c] - bound_tolerance(torque_min_[c]) ||
-          motor > torque_max_[c] + bound_tolerance(torque_max_[c])) {
-        prefault_torque_violation_ |= 1u << c;
-      }
+      if (motor < torque_floor_[c] || motor > torque_ceiling_[c]) prefault_torque_violation_ |= 1u << c;
     }
   }
   has_state_ = true;  // the warm starts survive: the active sets stay a good first guess
@@ -686,10 +691,7 @@ void Solver::paper_strategy(Strategy strategy, Result& out) noexcept {
     u.noalias() = -(pk_pinv_ * remaining);
   }
   for (int i = 0; i < m_; ++i) {
-    if (wanted[i] < human_min_[i] - bound_tolerance(human_min_[i]) ||
-        wanted[i] > human_max_[i] + bound_tolerance(human_max_[i])) {
-      out.human_saturated |= 1u << i;
-    }
+    if (wanted[i] < human_floor_[i] || wanted[i] > human_ceiling_[i]) out.human_saturated |= 1u << i;
   }
   out.torque_change.setZero(nt_);
   for (int k = 0; k < h_; ++k) out.torque_change[healthy_[static_cast<std::size_t>(k)]] = u[k];
@@ -1017,10 +1019,7 @@ void Solver::finish(Result& out) noexcept {
   if (any_torque_limit_) {
     for (int c = 0; c < nt_; ++c) {
       const double motor = gravity_[c] + out.torque[c];
-      if (motor < torque_min_[c] - bound_tolerance(torque_min_[c]) ||
-          motor > torque_max_[c] + bound_tolerance(torque_max_[c])) {
-        out.torque_violation |= 1u << c;
-      }
+      if (motor < torque_floor_[c] || motor > torque_ceiling_[c]) out.torque_violation |= 1u << c;
     }
   }
   const double scale = 1.0 + weighted_norm(task_force_) + out.jump_at_fault_norm;

@@ -213,6 +213,7 @@ class Solver {
   std::array<int, kMaxTask> rows_{};       // wrench row of each task component
   std::array<int, kMaxDof> columns_{};     // chain joint of each task joint
   TaskJointVector torque_min_, torque_max_;
+  TaskJointVector torque_floor_, torque_ceiling_;  // the limits widened by bound_tolerance (constructor)
   bool motor_bounded_ = false;
   bool any_torque_limit_ = false;          // some task joint has a finite limit
   bool has_state_ = false;
@@ -235,6 +236,7 @@ class Solver {
   mutable TaskJointVector gravity_;        // G(q) on the task joints, computed on demand
   mutable bool gravity_valid_ = false;
   TaskVector manipulator_force_, human_force_, human_min_, human_max_, task_force_;
+  TaskVector human_floor_, human_ceiling_;  // the human's limits widened by bound_tolerance (set_state)
 
   // Per-fault workspace.
   std::array<int, kMaxDof> healthy_{};     // task-joint index of each healthy column
