@@ -558,8 +558,15 @@ class ActiveSetSolver {
     }
   }
 
+  // max |x_j| (0 for an empty x); a plain loop: the maximum is exact in any order.
+  static double inf_norm(const Vector& x) noexcept {
+    double v = 0.0;
+    for (Index j = 0; j < x.size(); ++j) v = std::max(v, std::abs(x[j]));
+    return v;
+  }
+
   double x_scale_of(const Vector& x) const noexcept {
-    const double xs = x.size() > 0 ? x.template lpNorm<Eigen::Infinity>() : 0.0;
+    const double xs = inf_norm(x);
     return c_norm_ > 0.0 ? std::max(xs, d_norm_ / c_norm_) : xs;
   }
 
@@ -567,10 +574,16 @@ class ActiveSetSolver {
     const double tol_b = kFeasibilityTol * x_scale_of(x0);
     for (Index j = 0; j < n_; ++j)
       if (x0[j] < pb_.lo[j] - tol_b || x0[j] > pb_.hi[j] + tol_b) return false;
-    const double x_inf = n_ > 0 ? x0.template lpNorm<Eigen::Infinity>() : 0.0;
+    const double x_inf = inf_norm(x0);
     for (Index i = 0; i < me_; ++i) {
-      const double res_i = std::abs(ws_.es.row(i).dot(x0) - ws_.fs[i]);
-      const double tol_i = kFeasibilityTol * (ws_.es.row(i).template lpNorm<1>() * x_inf + std::abs(ws_.fs[i]));
+      double dot = 0.0, l1 = 0.0;  // es.row(i) . x0 and ||es.row(i)||_1, in column order
+      for (Index j = 0; j < n_; ++j) {
+        const double e = ws_.es(i, j);
+        dot += e * x0[j];
+        l1 += std::abs(e);
+      }
+      const double res_i = std::abs(dot - ws_.fs[i]);
+      const double tol_i = kFeasibilityTol * (l1 * x_inf + std::abs(ws_.fs[i]));
       if (res_i > tol_i) return false;
     }
     return true;
@@ -578,13 +591,21 @@ class ActiveSetSolver {
 
   double bound_violation_of(const Vector& x) const noexcept {
     double v = 0.0;
-    for (Index j = 0; j < n_; ++j) v = std::max({v, pb_.lo[j] - x[j], x[j] - pb_.hi[j]});
+    for (Index j = 0; j < n_; ++j) {
+      const double below = pb_.lo[j] - x[j], above = x[j] - pb_.hi[j];
+      if (below > v) v = below;
+      if (above > v) v = above;
+    }
     return v;
   }
 
   double equality_residual_of(const Vector& x) const noexcept {
     double v = 0.0;
-    for (Index i = 0; i < me_; ++i) v = std::max(v, std::abs(pb_.E.row(i).dot(x) - pb_.f[i]));
+    for (Index i = 0; i < me_; ++i) {
+      double dot = 0.0;  // E.row(i) . x in column order
+      for (Index j = 0; j < n_; ++j) dot += pb_.E(i, j) * x[j];
+      v = std::max(v, std::abs(dot - pb_.f[i]));
+    }
     return v;
   }
 
@@ -761,15 +782,43 @@ class ActiveSetSolver {
       const Index ld = pb_.C.rows();
       double* r = ws_.r.data();
       for (Index i = 0; i < m_; ++i) r[i] = -pb_.d[i];
-      for (Index j = 0; j < n_; ++j) {
-        const double xj = ws_.x[j];
-        if (xj == 0.0 || c_zero_col_[static_cast<std::size_t>(j)]) continue;  // adds exact zeros
-        const double* cj = c + j * ld;
-        for (Index i = 0; i < m_; ++i) r[i] += cj[i] * xj;
+      // The column loop with m known at compile time for the Solver's task sizes (6-D
+      // wrench, 3-D force), so it unrolls; the same operations in the same order.
+      if (m_ == 6) {
+        add_columns<6>(c, ld, r);
+      } else if (m_ == 3) {
+        add_columns<3>(c, ld, r);
+      } else {
+        add_columns<0>(c, ld, r);
       }
     } else {
       if (m_ > 0) ws_.r.noalias() = pb_.C * ws_.x;
       ws_.r -= pb_.d;
+    }
+  }
+
+  // r += C x over the nonzero columns (M > 0: m == M; M == 0: any m).
+  template <int M>
+  void add_columns(const double* c, Index ld, double* r) const noexcept {
+    const Index m = M > 0 ? M : m_;
+    for (Index j = 0; j < n_; ++j) {
+      const double xj = ws_.x[j];
+      if (xj == 0.0 || c_zero_col_[static_cast<std::size_t>(j)]) continue;  // adds exact zeros
+      const double* cj = c + j * ld;
+      for (Index i = 0; i < m; ++i) r[i] += cj[i] * xj;
+    }
+  }
+
+  // g = C^T r over the nonzero columns (M as in add_columns).
+  template <int M>
+  void column_dots(const double* c, Index ld, const double* r) noexcept {
+    const Index m = M > 0 ? M : m_;
+    for (Index j = 0; j < n_; ++j) {
+      const double* cj = c + j * ld;
+      double s = 0.0;
+      if (!c_zero_col_[static_cast<std::size_t>(j)])  // else s = 0 exactly, as the sum gives
+        for (Index i = 0; i < m; ++i) s += cj[i] * r[i];
+      ws_.g[j] = s;
     }
   }
 
@@ -856,7 +905,7 @@ class ActiveSetSolver {
         apply_eq_q(K.v, false);
       }
       for (int k = 0; k < nf; ++k) ws_.p[ws_.free_idx[static_cast<std::size_t>(k)]] = K.v[k];
-      const double p_inf = ws_.p.template lpNorm<Eigen::Infinity>();
+      const double p_inf = inf_norm(ws_.p);
       return p_inf > kStepTol * x_scale_of(ws_.x);
     } else {
       ws_.cf.resize(m_, nf_);
@@ -1035,7 +1084,7 @@ class ActiveSetSolver {
   // Largest alpha in [0, 1] keeping the free variables in the box; block gets
   // the first bound hit (ties: larger |p_i| normally, smallest index under Bland).
   double ratio_test(bool bland, int& block) const noexcept {
-    const double p_inf = ws_.p.template lpNorm<Eigen::Infinity>();
+    const double p_inf = inf_norm(ws_.p);
     const double ignore = kDirectionTol * p_inf;
     double alpha = 1.0;
     double block_p = 0.0;
@@ -1086,12 +1135,12 @@ class ActiveSetSolver {
       const double* c = pb_.C.data();
       const Index ld = pb_.C.rows();
       const double* r = ws_.r.data();
-      for (Index j = 0; j < n_; ++j) {
-        const double* cj = c + j * ld;
-        double s = 0.0;
-        if (!c_zero_col_[static_cast<std::size_t>(j)])  // else s = 0 exactly, as the sum gives
-          for (Index i = 0; i < m_; ++i) s += cj[i] * r[i];
-        ws_.g[j] = s;
+      if (m_ == 6) {  // as in compute_residual
+        column_dots<6>(c, ld, r);
+      } else if (m_ == 3) {
+        column_dots<3>(c, ld, r);
+      } else {
+        column_dots<0>(c, ld, r);
       }
     } else if (m_ > 0) {
       ws_.g.noalias() = pb_.C.transpose() * ws_.r;
