@@ -437,16 +437,12 @@ class ActiveSetSolver {
       // so those columns are checked entry by entry.
       const double* c = pb_.C.data();
       double total = 0.0;
-      for (Index j = 0; j < n_; ++j) {
-        const double* cj = c + j * m_;
-        double s = 0.0;
-        for (Index i = 0; i < m_; ++i) s += cj[i] * cj[i];
-        total += s;
-        const auto ju = static_cast<std::size_t>(j);
-        c_col_norm_[ju] = std::sqrt(s);
-        bool zero = s == 0.0;
-        for (Index i = 0; i < m_ && zero; ++i) zero = cj[i] == 0.0;
-        c_zero_col_[ju] = zero;
+      if (m_ == 6) {  // compile-time m, as in compute_residual
+        total = column_norms<6>(c);
+      } else if (m_ == 3) {
+        total = column_norms<3>(c);
+      } else {
+        total = column_norms<0>(c);
       }
       c_norm_ = std::sqrt(total);
       if (!std::isfinite(total) && !all_finite(c, pb_.C.size())) return mark_invalid(res);
@@ -795,6 +791,25 @@ class ActiveSetSolver {
       if (m_ > 0) ws_.r.noalias() = pb_.C * ws_.x;
       ws_.r -= pb_.d;
     }
+  }
+
+  // C's column norms and exactly-zero columns (see run); returns the sum of squares.
+  template <int M>
+  double column_norms(const double* c) noexcept {
+    const Index m = M > 0 ? M : m_;
+    double total = 0.0;
+    for (Index j = 0; j < n_; ++j) {
+      const double* cj = c + j * m;
+      double s = 0.0;
+      for (Index i = 0; i < m; ++i) s += cj[i] * cj[i];
+      total += s;
+      const auto ju = static_cast<std::size_t>(j);
+      c_col_norm_[ju] = std::sqrt(s);
+      bool zero = s == 0.0;
+      for (Index i = 0; i < m && zero; ++i) zero = cj[i] == 0.0;
+      c_zero_col_[ju] = zero;
+    }
+    return total;
   }
 
   // r += C x over the nonzero columns (M > 0: m == M; M == 0: any m).
