@@ -67,9 +67,11 @@ struct NoMallocScope {
 // written out for these small sizes (Eigen's dynamic-size LLT and triangular solves cost
 // several times more here). Returns the condition estimate trace(a) * trace(a^-1), or +inf
 // when a pivot is not positive (a is not numerically positive definite).
-template <class Square>
-double spd_inverse(const Square& a, Square& inverse) noexcept {
-  const int k = static_cast<int>(a.rows());
+// The body is instantiated for each k = K (the loops' bounds known at compile time, so they
+// unroll); the arithmetic and its order are the same for every K.
+template <int K, class Square>
+double spd_inverse_fixed(const Square& a, Square& inverse) noexcept {
+  constexpr int k = K;
   double l[kMaxTask][kMaxTask];   // L, lower triangle
   double li[kMaxTask][kMaxTask];  // L^-1, lower triangle
   double trace = 0.0;
@@ -110,12 +112,26 @@ double spd_inverse(const Square& a, Square& inverse) noexcept {
   return std::isfinite(c) && c > 0.0 ? c : kInf;
 }
 
+template <class Square>
+double spd_inverse(const Square& a, Square& inverse) noexcept {
+  static_assert(kMaxTask == 6, "spd_inverse dispatches k = 1..6");
+  switch (a.rows()) {
+    case 1: return spd_inverse_fixed<1>(a, inverse);
+    case 2: return spd_inverse_fixed<2>(a, inverse);
+    case 3: return spd_inverse_fixed<3>(a, inverse);
+    case 4: return spd_inverse_fixed<4>(a, inverse);
+    case 5: return spd_inverse_fixed<5>(a, inverse);
+    case 6: return spd_inverse_fixed<6>(a, inverse);
+    default: return kInf;
+  }
+}
+
 // Inverse of the square matrix `a` (k x k, k <= 6) by LU with partial pivoting, written out
 // for these small sizes. Returns the 1-norm condition number ||a||_1 ||a^-1||_1 of the
 // computed inverse, or +inf when a pivot is zero (a singular).
-template <class Square>
-double square_inverse(const Square& a, Square& inverse) noexcept {
-  const int k = static_cast<int>(a.rows());
+template <int K, class Square, class Inverse>
+double square_inverse_fixed(const Square& a, Inverse& inverse, double& inverse_norm_1) noexcept {
+  constexpr int k = K;  // as spd_inverse_fixed: unrolled, same arithmetic for every K
   double lu[kMaxTask][kMaxTask];
   int perm[kMaxTask];
   double a_norm = 0.0;
@@ -166,8 +182,76 @@ double square_inverse(const Square& a, Square& inverse) noexcept {
     }
     inverse_norm = std::max(inverse_norm, column);
   }
+  inverse_norm_1 = inverse_norm;
   const double c = a_norm * inverse_norm;
   return std::isfinite(c) && c > 0.0 ? c : kInf;
+}
+
+// Also gives ||a^-1||_1 (inverse_norm_1), valid when the result is finite.
+template <class Square, class Inverse>
+double square_inverse(const Square& a, Inverse& inverse, double& inverse_norm_1) noexcept {
+  switch (a.rows()) {
+    case 1: return square_inverse_fixed<1>(a, inverse, inverse_norm_1);
+    case 2: return square_inverse_fixed<2>(a, inverse, inverse_norm_1);
+    case 3: return square_inverse_fixed<3>(a, inverse, inverse_norm_1);
+    case 4: return square_inverse_fixed<4>(a, inverse, inverse_norm_1);
+    case 5: return square_inverse_fixed<5>(a, inverse, inverse_norm_1);
+    case 6: return square_inverse_fixed<6>(a, inverse, inverse_norm_1);
+    default: return kInf;
+  }
+}
+
+// A = J J^T for J (M x nt, column-major, leading dimension M) into a (M x M, leading
+// dimension M), the sum over J's columns in order; M known at compile time so the M x M
+// accumulation unrolls (Eigen's product of these small dynamic-size matrices costs more).
+template <int M>
+void gram_by_rows(const double* j, int nt, double* a) noexcept {
+  double acc[M][M] = {};
+  for (int c = 0; c < nt; ++c) {
+    const double* jc = j + c * M;
+    for (int c2 = 0; c2 < M; ++c2)
+      for (int r = 0; r < M; ++r) acc[c2][r] += jc[r] * jc[c2];
+  }
+  for (int c2 = 0; c2 < M; ++c2)
+    for (int r = 0; r < M; ++r) a[c2 * M + r] = acc[c2][r];
+}
+
+// P = A^-1 J for A^-1 (M x M) and J (M x nt), both column-major with leading dimension M.
+template <int M>
+void solve_by_rows(const double* ai, const double* j, int nt, double* p) noexcept {
+  for (int c = 0; c < nt; ++c) {
+    double acc[M] = {};
+    for (int l = 0; l < M; ++l) {
+      const double jl = j[c * M + l];
+      for (int i = 0; i < M; ++i) acc[i] += ai[l * M + i] * jl;
+    }
+    for (int i = 0; i < M; ++i) p[c * M + i] = acc[i];
+  }
+}
+
+// The two above for M = rows (1..kMaxTask); false for any other size.
+bool gram_by_rows(int rows, const double* j, int nt, double* a) noexcept {
+  switch (rows) {
+    case 1: gram_by_rows<1>(j, nt, a); return true;
+    case 2: gram_by_rows<2>(j, nt, a); return true;
+    case 3: gram_by_rows<3>(j, nt, a); return true;
+    case 4: gram_by_rows<4>(j, nt, a); return true;
+    case 5: gram_by_rows<5>(j, nt, a); return true;
+    case 6: gram_by_rows<6>(j, nt, a); return true;
+    default: return false;
+  }
+}
+
+bool solve_by_rows(int rows, const double* ai, const double* j, int nt, double* p) noexcept {
+  switch (rows) {
+    case 1: solve_by_rows<1>(ai, j, nt, p); return true;
+    case 2: solve_by_rows<2>(ai, j, nt, p); return true;
+    case 3: solve_by_rows<3>(ai, j, nt, p); return true;
+    case 4: solve_by_rows<4>(ai, j, nt, p); return true;
+    case 5: solve_by_rows<5>(ai, j, nt, p); return true;
+    case 6: solve_by_rows<6>(ai, j, nt, p); return true;
+    default: return false;
+  }
 }
 
 bool all_finite(const auto& v) noexcept { return v.allFinite(); }
@@ -282,6 +366,13 @@ Solver::Solver(Chain chain, const ForceTask& task, const SolverOptions& options)
   for (int i = 0; i < nt_; ++i) {
     any_torque_limit_ = any_torque_limit_ || std::isfinite(torque_min_[i]) || std::isfinite(torque_max_[i]);
   }
+  // What "outside a limit" means, per joint, once (set_state and finish test it per call).
+  torque_floor_.resize(nt_);
+  torque_ceiling_.resize(nt_);
+  for (int i = 0; i < nt_; ++i) {
+    torque_floor_[i] = torque_min_[i] - bound_tolerance(torque_min_[i]);
+    torque_ceiling_[i] = torque_max_[i] + bound_tolerance(torque_max_[i]);
+  }
   if (!(options_.jump_tolerance > 0.0)) throw std::invalid_argument("jump_tolerance: must be > 0");
   if (!(options_.tie_tolerance >= 0.0) || !std::isfinite(options_.tie_tolerance)) {
     throw std::invalid_argument("tie_tolerance: must be >= 0 and finite");
@@ -325,7 +416,8 @@ double Solver::reduced_condition_number() const noexcept {
 bool Solver::fast_task_pinv() noexcept {
   const bool by_rows = m_ <= nt_;  // J_task (m x nt) of full row rank: A = J J^T
   if (by_rows) {
-    gram_.noalias() = j_task_t_ * j_task_t_.transpose();
+    gram_.resize(m_, m_);  // storage: column-major, leading dimension = rows
+    if (!gram_by_rows(m_, j_task_t_.data(), nt_, gram_.data())) gram_.noalias() = j_task_t_ * j_task_t_.transpose();
   } else {
     gram_.noalias() = j_task_t_.transpose() * j_task_t_;
   }
@@ -333,7 +425,8 @@ bool Solver::fast_task_pinv() noexcept {
   const double margin = kRankMargin * task_.rank_tolerance;
   if (!(c <= kFastCondition && c * margin * margin < 1.0)) return false;
   if (by_rows) {
-    p_.noalias() = gram_inv_ * j_task_t_;  // (J J^T)^-1 J
+    p_.resize(m_, nt_);  // (J J^T)^-1 J
+    if (!solve_by_rows(m_, gram_inv_.data(), j_task_t_.data(), nt_, p_.data())) p_.noalias() = gram_inv_ * j_task_t_;
   } else {
     p_.noalias() = j_task_t_ * gram_inv_;  // J (J^T J)^-1
   }
@@ -428,11 +521,12 @@ Status Solver::set_state(const Cooperation& in) noexcept {
     return Status::InvalidInput;
   }
   // The human must be within the limit before the fault, or no strategy can keep it there.
+  human_floor_.resize(m_);
+  human_ceiling_.resize(m_);
   for (int i = 0; i < m_; ++i) {
-    if (human_force_[i] < human_min_[i] - bound_tolerance(human_min_[i]) ||
-        human_force_[i] > human_max_[i] + bound_tolerance(human_max_[i])) {
-      return Status::InfeasibleBeforeFault;
-    }
+    human_floor_[i] = human_min_[i] - bound_tolerance(human_min_[i]);
+    human_ceiling_[i] = human_max_[i] + bound_tolerance(human_max_[i]);
+    if (human_force_[i] < human_floor_[i] || human_force_[i] > human_ceiling_[i]) return Status::InfeasibleBeforeFault;
   }
   // Motor torques outside their limits before the fault make the optimal problem
   // infeasible; the paper's strategies ignore limits and still answer.
@@ -440,10 +534,7 @@ Status Solver::set_state(const Cooperation& in) noexcept {
   if (any_torque_limit_) {
     for (int c = 0; c < nt_; ++c) {
       const double motor = gravity_[c] + tau_[c];
-      if (motor < torque_min_[c] - bound_tolerance(torque_min_[c]) ||
-          motor > torque_max_[c] + bound_tolerance(torque_max_[c])) {
-        prefault_torque_violation_ |= 1u << c;
-      }
+      if (motor < torque_floor_[c] || motor > torque_ceiling_[c]) prefault_torque_violation_ |= 1u << c;
     }
   }
   has_state_ = true;  // the warm starts survive: the active sets stay a good first guess
@@ -462,13 +553,12 @@ bool Solver::fast_reduce() noexcept {
     // Square Pk (one fault of a 6-D task on 7 joints, ...): pinv = inverse, by LU, which
     // loses kappa(Pk) and not its square, so it serves up to kappa_1 = 1e8. With
     // kappa_2 <= k kappa_1 and s_min >= 1 / (sqrt(k) ||Pk^-1||_1), the same three tests.
-    gram_k_ = pk_;  // square workspace
-    const double c1 = square_inverse(gram_k_, gram_k_inv_);
+    // Straight into pk_pinv_ (the SVD path overwrites it when this one is not taken).
+    double inverse_norm_1 = 0.0;
+    const double c1 = square_inverse(pk_, pk_pinv_, inverse_norm_1);
     const double c2 = static_cast<double>(h_) * c1;
     if (!(c2 <= kFastConditionLu && c2 * margin < 1.0)) return false;
-    const double inverse_norm_1 = c1 / pk_.cwiseAbs().colwise().sum().maxCoeff();
     if (!(1.0 > floor * std::sqrt(static_cast<double>(h_)) * inverse_norm_1)) return false;
-    pk_pinv_ = gram_k_inv_;
     return true;
   }
   const bool by_columns = h_ <= m_;  // Pk (m x h) of full column rank: G = Pk^T Pk
@@ -476,7 +566,7 @@ bool Solver::fast_reduce() noexcept {
   gram_k_.resize(k, k);
   if (by_columns) {
     gram_k_.noalias() = pk_.transpose() * pk_;
-  } else {
+  } else if (!gram_by_rows(m_, pk_.data(), h_, gram_k_.data())) {  // as P's, fixed m
     gram_k_.noalias() = pk_ * pk_.transpose();
   }
   gram_k_inv_.resize(k, k);
@@ -486,7 +576,15 @@ bool Solver::fast_reduce() noexcept {
   if (by_columns) {
     pk_pinv_.noalias() = gram_k_inv_ * pk_.transpose();  // (Pk^T Pk)^-1 Pk^T
   } else {
-    pk_pinv_.noalias() = pk_.transpose() * gram_k_inv_;  // Pk^T (Pk Pk^T)^-1
+    // Pk^T (Pk Pk^T)^-1 = ((Pk Pk^T)^-1 Pk)^T: spd_inverse's result is exactly symmetric.
+    double t[kMaxTask * kMaxDof];
+    pk_pinv_.resize(h_, m_);
+    if (solve_by_rows(m_, gram_k_inv_.data(), pk_.data(), h_, t)) {
+      for (int i = 0; i < m_; ++i)
+        for (int k2 = 0; k2 < h_; ++k2) pk_pinv_(k2, i) = t[k2 * m_ + i];
+    } else {
+      pk_pinv_.noalias() = pk_.transpose() * gram_k_inv_;
+    }
   }
   return true;
 }
@@ -597,10 +695,7 @@ void Solver::paper_strategy(Strategy strategy, Result& out) noexcept {
     u.noalias() = -(pk_pinv_ * remaining);
   }
   for (int i = 0; i < m_; ++i) {
-    if (wanted[i] < human_min_[i] - bound_tolerance(human_min_[i]) ||
-        wanted[i] > human_max_[i] + bound_tolerance(human_max_[i])) {
-      out.human_saturated |= 1u << i;
-    }
+    if (wanted[i] < human_floor_[i] || wanted[i] > human_ceiling_[i]) out.human_saturated |= 1u << i;
   }
   out.torque_change.setZero(nt_);
   for (int k = 0; k < h_; ++k) out.torque_change[healthy_[static_cast<std::size_t>(k)]] = u[k];
@@ -1032,10 +1127,7 @@ void Solver::finish(Result& out) noexcept {
   if (any_torque_limit_) {
     for (int c = 0; c < nt_; ++c) {
       const double motor = gravity_[c] + out.torque[c];
-      if (motor < torque_min_[c] - bound_tolerance(torque_min_[c]) ||
-          motor > torque_max_[c] + bound_tolerance(torque_max_[c])) {
-        out.torque_violation |= 1u << c;
-      }
+      if (motor < torque_floor_[c] || motor > torque_ceiling_[c]) out.torque_violation |= 1u << c;
     }
   }
   const double scale = 1.0 + weighted_norm(task_force_) + out.jump_at_fault_norm;

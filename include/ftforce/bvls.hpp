@@ -426,12 +426,30 @@ class ActiveSetSolver {
     n_ = pb_.C.cols();
     m_ = pb_.C.rows();
     me_ = pb_.E.rows();
-    c_norm_ = pb_.C.norm();
-    if constexpr (!Reference) {
-      for (Index j = 0; j < n_; ++j)
-        c_col_norm_[static_cast<std::size_t>(j)] = column_norm(pb_.C.data() + j * m_, static_cast<int>(m_));
-    }
     d_norm_ = pb_.d.norm();
+    if constexpr (!Reference) {
+      // One pass over C gives its column norms, ||C||_F (the same sum, in column order:
+      // equal to Eigen's norm() up to rounding) and the finiteness of C and d: a finite
+      // sum of squares has finite terms (NaN and inf propagate), and only a sum that
+      // overflowed or is not finite needs the entry-by-entry test.  The zero columns (the
+      // later stages' C selects one block) are marked so that the residual and the
+      // gradient skip them; the norm is 0 also for tiny entries whose squares underflow,
+      // so those columns are checked entry by entry.
+      const double* c = pb_.C.data();
+      double total = 0.0;
+      if (m_ == 6) {  // compile-time m, as in compute_residual
+        total = column_norms<6>(c);
+      } else if (m_ == 3) {
+        total = column_norms<3>(c);
+      } else {
+        total = column_norms<0>(c);
+      }
+      c_norm_ = std::sqrt(total);
+      if (!std::isfinite(total) && !all_finite(c, pb_.C.size())) return mark_invalid(res);
+      if (!std::isfinite(d_norm_) && !all_finite(pb_.d.data(), pb_.d.size())) return mark_invalid(res);
+    } else {
+      c_norm_ = pb_.C.norm();
+    }
     equilibrate_rows();
     if (!start_is_feasible(x0)) {
       mark_invalid(res);
@@ -510,10 +528,9 @@ class ActiveSetSolver {
       if (!pb_.C.allFinite() || !pb_.d.allFinite() || !x0.allFinite() || !pb_.f.allFinite()) return false;
       if (pb_.E.rows() > 0 && !pb_.E.allFinite()) return false;
     } else {
-      // One branch-free pass per array (Eigen's allFinite tests every entry in turn).
-      if (!all_finite(pb_.C.data(), pb_.C.size()) || !all_finite(pb_.d.data(), pb_.d.size()) ||
-          !all_finite(x0.data(), x0.size()) || !all_finite(pb_.f.data(), pb_.f.size()))
-        return false;
+      // One branch-free pass per array (Eigen's allFinite tests every entry in turn).  C and
+      // d are checked by run() through the norms it needs anyway.
+      if (!all_finite(x0.data(), x0.size()) || !all_finite(pb_.f.data(), pb_.f.size())) return false;
       if (pb_.E.rows() > 0 && !all_finite(pb_.E.data(), pb_.E.size())) return false;
     }
     for (Index j = 0; j < n; ++j) {
@@ -537,8 +554,15 @@ class ActiveSetSolver {
     }
   }
 
+  // max |x_j| (0 for an empty x); a plain loop: the maximum is exact in any order.
+  static double inf_norm(const Vector& x) noexcept {
+    double v = 0.0;
+    for (Index j = 0; j < x.size(); ++j) v = std::max(v, std::abs(x[j]));
+    return v;
+  }
+
   double x_scale_of(const Vector& x) const noexcept {
-    const double xs = x.size() > 0 ? x.template lpNorm<Eigen::Infinity>() : 0.0;
+    const double xs = inf_norm(x);
     return c_norm_ > 0.0 ? std::max(xs, d_norm_ / c_norm_) : xs;
   }
 
@@ -546,10 +570,16 @@ class ActiveSetSolver {
     const double tol_b = kFeasibilityTol * x_scale_of(x0);
     for (Index j = 0; j < n_; ++j)
       if (x0[j] < pb_.lo[j] - tol_b || x0[j] > pb_.hi[j] + tol_b) return false;
-    const double x_inf = n_ > 0 ? x0.template lpNorm<Eigen::Infinity>() : 0.0;
+    const double x_inf = inf_norm(x0);
     for (Index i = 0; i < me_; ++i) {
-      const double res_i = std::abs(ws_.es.row(i).dot(x0) - ws_.fs[i]);
-      const double tol_i = kFeasibilityTol * (ws_.es.row(i).template lpNorm<1>() * x_inf + std::abs(ws_.fs[i]));
+      double dot = 0.0, l1 = 0.0;  // es.row(i) . x0 and ||es.row(i)||_1, in column order
+      for (Index j = 0; j < n_; ++j) {
+        const double e = ws_.es(i, j);
+        dot += e * x0[j];
+        l1 += std::abs(e);
+      }
+      const double res_i = std::abs(dot - ws_.fs[i]);
+      const double tol_i = kFeasibilityTol * (l1 * x_inf + std::abs(ws_.fs[i]));
       if (res_i > tol_i) return false;
     }
     return true;
@@ -557,13 +587,21 @@ class ActiveSetSolver {
 
   double bound_violation_of(const Vector& x) const noexcept {
     double v = 0.0;
-    for (Index j = 0; j < n_; ++j) v = std::max({v, pb_.lo[j] - x[j], x[j] - pb_.hi[j]});
+    for (Index j = 0; j < n_; ++j) {
+      const double below = pb_.lo[j] - x[j], above = x[j] - pb_.hi[j];
+      if (below > v) v = below;
+      if (above > v) v = above;
+    }
     return v;
   }
 
   double equality_residual_of(const Vector& x) const noexcept {
     double v = 0.0;
-    for (Index i = 0; i < me_; ++i) v = std::max(v, std::abs(pb_.E.row(i).dot(x) - pb_.f[i]));
+    for (Index i = 0; i < me_; ++i) {
+      double dot = 0.0;  // E.row(i) . x in column order
+      for (Index j = 0; j < n_; ++j) dot += pb_.E(i, j) * x[j];
+      v = std::max(v, std::abs(dot - pb_.f[i]));
+    }
     return v;
   }
 
@@ -740,15 +778,62 @@ class ActiveSetSolver {
       const Index ld = pb_.C.rows();
       double* r = ws_.r.data();
       for (Index i = 0; i < m_; ++i) r[i] = -pb_.d[i];
-      for (Index j = 0; j < n_; ++j) {
-        const double xj = ws_.x[j];
-        if (xj == 0.0) continue;
-        const double* cj = c + j * ld;
-        for (Index i = 0; i < m_; ++i) r[i] += cj[i] * xj;
+      // The column loop with m known at compile time for the Solver's task sizes (6-D
+      // wrench, 3-D force), so it unrolls; the same operations in the same order.
+      if (m_ == 6) {
+        add_columns<6>(c, ld, r);
+      } else if (m_ == 3) {
+        add_columns<3>(c, ld, r);
+      } else {
+        add_columns<0>(c, ld, r);
       }
     } else {
       if (m_ > 0) ws_.r.noalias() = pb_.C * ws_.x;
       ws_.r -= pb_.d;
+    }
+  }
+
+  // C's column norms and exactly-zero columns (see run); returns the sum of squares.
+  template <int M>
+  double column_norms(const double* c) noexcept {
+    const Index m = M > 0 ? M : m_;
+    double total = 0.0;
+    for (Index j = 0; j < n_; ++j) {
+      const double* cj = c + j * m;
+      double s = 0.0;
+      for (Index i = 0; i < m; ++i) s += cj[i] * cj[i];
+      total += s;
+      const auto ju = static_cast<std::size_t>(j);
+      c_col_norm_[ju] = std::sqrt(s);
+      bool zero = s == 0.0;
+      for (Index i = 0; i < m && zero; ++i) zero = cj[i] == 0.0;
+      c_zero_col_[ju] = zero;
+    }
+    return total;
+  }
+
+  // r += C x over the nonzero columns (M > 0: m == M; M == 0: any m).
+  template <int M>
+  void add_columns(const double* c, Index ld, double* r) const noexcept {
+    const Index m = M > 0 ? M : m_;
+    for (Index j = 0; j < n_; ++j) {
+      const double xj = ws_.x[j];
+      if (xj == 0.0 || c_zero_col_[static_cast<std::size_t>(j)]) continue;  // adds exact zeros
+      const double* cj = c + j * ld;
+      for (Index i = 0; i < m; ++i) r[i] += cj[i] * xj;
+    }
+  }
+
+  // g = C^T r over the nonzero columns (M as in add_columns).
+  template <int M>
+  void column_dots(const double* c, Index ld, const double* r) noexcept {
+    const Index m = M > 0 ? M : m_;
+    for (Index j = 0; j < n_; ++j) {
+      const double* cj = c + j * ld;
+      double s = 0.0;
+      if (!c_zero_col_[static_cast<std::size_t>(j)])  // else s = 0 exactly, as the sum gives
+        for (Index i = 0; i < m; ++i) s += cj[i] * r[i];
+      ws_.g[j] = s;
     }
   }
 
@@ -769,13 +854,11 @@ class ActiveSetSolver {
       const int nf = static_cast<int>(nf_), m = static_cast<int>(m_), er = static_cast<int>(eq_rank_);
       const int nzi = static_cast<int>(nz);
       for (int i = 0; i < m; ++i) K.rhs[i] = -ws_.r[i];
-      // C_F (m x nf) into ls; a row that is zero on the free set gives a zero row of a.
+      // C_F (m x nf) into ls, where C_F Z is formed from it (without equalities a = C_F is
+      // read from C itself, see a_column); a row that is zero on the free set gives a zero
+      // row of a.
       int nonzero_rows = 0;
-      for (int k = 0; k < nf; ++k) {
-        const double* cj = pb_.C.data() + ws_.free_idx[static_cast<std::size_t>(k)] * m;
-        double* lk = K.ls + k * kLd;
-        for (int i = 0; i < m; ++i) lk[i] = cj[i];
-      }
+      if (me_ > 0) load_cf();
       bool zero_row[kMaxRows];
       for (int i = 0; i < m && me_ > 0; ++i) {  // used only to form C_F Z
         bool z = true;
@@ -837,7 +920,7 @@ class ActiveSetSolver {
         apply_eq_q(K.v, false);
       }
       for (int k = 0; k < nf; ++k) ws_.p[ws_.free_idx[static_cast<std::size_t>(k)]] = K.v[k];
-      const double p_inf = ws_.p.template lpNorm<Eigen::Infinity>();
+      const double p_inf = inf_norm(ws_.p);
       return p_inf > kStepTol * x_scale_of(ws_.x);
     } else {
       ws_.cf.resize(m_, nf_);
@@ -895,6 +978,24 @@ class ActiveSetSolver {
     ws_.y = ws_.ls_qr.colsPermutation() * ws_.w;
   }
 
+  // Kernel path: C_F (m x nf) into kernel.ls.
+  void load_cf() noexcept {
+    auto& K = ws_.kernel;
+    const int nf = static_cast<int>(nf_), m = static_cast<int>(m_);
+    for (int k = 0; k < nf; ++k) {
+      const double* cj = pb_.C.data() + ws_.free_idx[static_cast<std::size_t>(k)] * m;
+      double* lk = K.ls + k * kLd;
+      for (int i = 0; i < m; ++i) lk[i] = cj[i];
+    }
+  }
+
+  // Column j of the reduced least-squares matrix a: kernel.ls, or without equalities
+  // (a = C_F) C's own column, so the unpivoted paths need no copy of C_F.
+  const double* a_column(int j) const noexcept {
+    if (me_ == 0) return pb_.C.data() + ws_.free_idx[static_cast<std::size_t>(j)] * m_;
+    return ws_.kernel.ls + j * kLd;
+  }
+
   // Kernel path of min_norm_least_squares on kernel.ls (m x k), right-hand side
   // kernel.rhs; writes y into kernel.v[eq_rank_ .. eq_rank_ + k).  Same rank
   // decision and minimum-norm completion as the reference.
@@ -914,6 +1015,7 @@ class ActiveSetSolver {
     if (!(a_max > tol)) return;
     if (k > m && wide_min_norm(k, tol)) return;
     if (k <= m && tall_full_rank(k, tol)) return;
+    if (me_ == 0) load_cf();  // the pivoted QR works in place on a copy
 
     colpiv_qr(K.ls, m, k, K.ls_tau, K.ls_perm, K.norm_upd, K.norm_dir, true);
     const int r = kernel_rank(K.ls, std::min(m, k), tol);
@@ -951,9 +1053,9 @@ class ActiveSetSolver {
     auto& K = ws_.kernel;
     const int m = static_cast<int>(m_);
     double* t = K.mn;  // a^T, k x m
-    for (int i = 0; i < m; ++i) {
-      double* col = t + i * kLd;
-      for (int c = 0; c < k; ++c) col[c] = K.ls[c * kLd + i];
+    for (int c = 0; c < k; ++c) {
+      const double* ac = a_column(c);
+      for (int i = 0; i < m; ++i) t[i * kLd + c] = ac[i];
     }
     householder_qr(t, k, m, K.mn_tau);  // full row rank: the row order does not matter
     for (int i = 0; i < m; ++i)
@@ -978,7 +1080,7 @@ class ActiveSetSolver {
     const int m = static_cast<int>(m_);
     double* t = K.mn;
     for (int j = 0; j < k; ++j) {
-      const double* src = K.ls + j * kLd;
+      const double* src = a_column(j);
       double* dst = t + j * kLd;
       for (int i = 0; i < m; ++i) dst[i] = src[i];
     }
@@ -997,7 +1099,7 @@ class ActiveSetSolver {
   // Largest alpha in [0, 1] keeping the free variables in the box; block gets
   // the first bound hit (ties: larger |p_i| normally, smallest index under Bland).
   double ratio_test(bool bland, int& block) const noexcept {
-    const double p_inf = ws_.p.template lpNorm<Eigen::Infinity>();
+    const double p_inf = inf_norm(ws_.p);
     const double ignore = kDirectionTol * p_inf;
     double alpha = 1.0;
     double block_p = 0.0;
@@ -1048,11 +1150,12 @@ class ActiveSetSolver {
       const double* c = pb_.C.data();
       const Index ld = pb_.C.rows();
       const double* r = ws_.r.data();
-      for (Index j = 0; j < n_; ++j) {
-        const double* cj = c + j * ld;
-        double s = 0.0;
-        for (Index i = 0; i < m_; ++i) s += cj[i] * r[i];
-        ws_.g[j] = s;
+      if (m_ == 6) {  // as in compute_residual
+        column_dots<6>(c, ld, r);
+      } else if (m_ == 3) {
+        column_dots<3>(c, ld, r);
+      } else {
+        column_dots<0>(c, ld, r);
       }
     } else if (m_ > 0) {
       ws_.g.noalias() = pb_.C.transpose() * ws_.r;
@@ -1154,6 +1257,7 @@ class ActiveSetSolver {
   bool factored_ = false;
   double c_norm_ = 0.0, d_norm_ = 0.0;
   std::array<double, kMaxVariables> c_col_norm_{};  // ||C e_j|| (kernel path; C_F's column norms when me = 0)
+  std::array<bool, kMaxVariables> c_zero_col_{};    // C e_j == 0 exactly (kernel path)
 };
 
 template <class Tag, bool Reference = false>
