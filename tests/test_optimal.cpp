@@ -304,7 +304,9 @@ TEST(Optimal, ANearTieIsBrokenByTheHumansLeastChangeOnBothSidesOfIt) {
     ASSERT_EQ(exact.solve(moved, joint3, Strategy::Optimal, e), Status::Degraded);
     ASSERT_EQ(tied.solve(moved, joint3, Strategy::Optimal, t), Status::Degraded);
     // (At 1e-12 rad the exact stages see an exact tie: below bvls's rank tolerance.)
-    if (std::abs(q4) >= 1e-10) EXPECT_NEAR(std::abs(e.human_force[1]), 20.0, 1e-6) << q4;
+    if (std::abs(q4) >= 1e-10) {
+      EXPECT_NEAR(std::abs(e.human_force[1]), 20.0, 1e-6) << q4;
+    }
     EXPECT_NEAR(t.human_force[1], 10.0, 1e-9) << q4;
     const double tie = tied.options().tie_tolerance * (1.0 + tied.task_force().norm() + t.jump_at_fault_norm);
     EXPECT_GE(t.final_jump_norm, e.final_jump_norm - 1e-12) << q4;
