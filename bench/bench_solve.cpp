@@ -190,8 +190,9 @@ int profile(const std::string& spec) {
 // passes: the state's own cost with the machine's interruptions (preemption, interrupts) all
 // but removed, since one pass in 30 is almost surely undisturbed. The percentiles of those
 // per-state minima are the algorithm's tail (some states take more active-set iterations);
-// the benchmark's pooled p99.9 above them is the machine's. Also prints the distribution of
-// the optimal strategy's active-set iterations per state (Result::iterations, summed).
+// the benchmark's pooled p99.9 above them is the machine's. Then the median state alone,
+// repeated as often (the machine's tail for constant work), and the distribution of the
+// optimal strategy's active-set iterations per state (Result::iterations, summed).
 int tail(const std::string& spec) {
   const std::size_t comma = spec.find(',');
   const std::string name = spec.substr(0, comma);
@@ -219,10 +220,28 @@ int tail(const std::string& spec) {
       iterations[i] = static_cast<std::uint32_t>(its);
     }
   }
+  // The machine alone: the median state (by its fastest pass) solved as many times as every
+  // sample above. The work is identical each time, so its spread is the machine's tail for work
+  // of that length, the floor under any pooled percentile of this machine.
+  std::vector<std::size_t> order(count);
+  for (std::size_t i = 0; i < count; ++i) order[i] = i;
+  std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(count / 2), order.end(),
+                   [&](std::size_t a, std::size_t b) { return best[a] < best[b]; });
+  const Cooperation& median_state = c.states[order[count / 2]];
+  std::vector<std::uint32_t> same;
+  same.reserve(all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const Clock::time_point t0 = Clock::now();
+    solver->set_state(median_state);
+    for (const bench::Call& call : c.calls) solver->solve(call.faults, call.strategy, *result);
+    const Clock::time_point t1 = Clock::now();
+    same.push_back(static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count()));
+  }
+  std::sort(same.begin(), same.end());
   std::sort(best.begin(), best.end());
   std::sort(all.begin(), all.end());
   std::sort(iterations.begin(), iterations.end());
-  const double med = percentile(best, 0.5), med_all = percentile(all, 0.5);
+  const double med = percentile(best, 0.5), med_all = percentile(all, 0.5), med_same = percentile(same, 0.5);
   std::fprintf(stderr, "solve/%s/ftforce, %zu states x %d passes (ns)\n", name.c_str(), count, passes);
   std::fprintf(stderr, "%-28s %9s %9s %9s %9s %9s %12s\n", "", "median", "p90", "p99", "p99.9", "max", "p99.9/median");
   std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f %11.2fx\n", "every sample", med_all, percentile(all, 0.9),
@@ -231,6 +250,9 @@ int tail(const std::string& spec) {
   std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f %11.2fx\n", "per-state minimum", med, percentile(best, 0.9),
                percentile(best, 0.99), percentile(best, 0.999), static_cast<double>(best.back()),
                percentile(best, 0.999) / med);
+  std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f %11.2fx\n", "median state, repeated", med_same,
+               percentile(same, 0.9), percentile(same, 0.99), percentile(same, 0.999), static_cast<double>(same.back()),
+               percentile(same, 0.999) / med_same);
   std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f\n", "optimal iterations / state", percentile(iterations, 0.5),
                percentile(iterations, 0.9), percentile(iterations, 0.99), percentile(iterations, 0.999),
                static_cast<double>(iterations.back()));
