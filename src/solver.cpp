@@ -963,6 +963,7 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
 
   // Stages 2 and 3 keep stage 1's jump: its optimum A y = A y1 becomes an equality.
   y1_ = bvls_result_.x;
+  y1_active_ = bvls_result_.active;
   stage1_c_ = pb.C;
   stage1_d_ = pb.d;
   const double jump1 = bvls_result_.residual.norm();  // ||W dF|| at stage 1's optimum
@@ -1023,7 +1024,6 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
     pb.lo[j] = fix ? y1_[j] : lo_[j];
     pb.hi[j] = fix ? y1_[j] : hi_[j];
   }
-  bvls_result_.x = y1_;
   later_stages(stage3_implied, capped, iterations);
 }
 
@@ -1032,7 +1032,10 @@ void Solver::later_stages(bool stage3_implied, bool& capped, int& iterations) no
   bvls::Problem& pb = problem_;
   const int cap = options_.max_iterations > 0 ? options_.max_iterations : -1;
   const bool human_first_stage = options_.prefer == Prefer::Robot;
+  // From stage 1's answer and working set (also after a relaxed attempt: the exact stages
+  // then start where they would have without it).
   bvls_result_.x = y1_;
+  bvls_result_.active = y1_active_;
   for (int stage = 0; stage < (stage3_implied ? 1 : 2); ++stage) {
     const bool minimise_human = (stage == 0) == human_first_stage;
     const int begin = minimise_human ? h_ : 0;

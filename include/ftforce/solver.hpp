@@ -265,7 +265,8 @@ class Solver {
   bvls::Workspace bvls_ws_;
   bvls::Result bvls_result_;
   bvls::Vector x_stage_;                   // start point of each lexicographic stage
-  bvls::Vector y1_;                        // stage 1's answer (scaled)
+  bvls::Vector y1_;                        // stage 1's answer (scaled) and its working set
+  std::array<bvls::Bound, bvls::kMaxVariables> y1_active_{};
   bvls::Matrix stage1_c_;                  // stage 1's C and d: the jump of any answer
   bvls::RowVector stage1_d_;
   bvls::Matrix tie_work_;                  // independent_rows' scratch (m x n)
