@@ -964,8 +964,6 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
   // Stages 2 and 3 keep stage 1's jump: its optimum A y = A y1 becomes an equality.
   y1_ = bvls_result_.x;
   y1_active_ = bvls_result_.active;
-  stage1_c_ = pb.C;
-  stage1_d_ = pb.d;
   const double jump1 = bvls_result_.residual.norm();  // ||W dF|| at stage 1's optimum
   // A variable held at a bound with a nonzero multiplier sits at that bound in every
   // minimiser (the gradient A^T dF is the same for all of them), so it is fixed there:
@@ -998,15 +996,23 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
   // one end of (stage 1's free columns nearly dependent, or a weakly held bound). Then the
   // later stages run on the rows that stay independent, with the weak bounds free, and their
   // answer is kept if its jump is within the tolerance of stage 1's; else the exact stages.
-  if (tie > 0.0 && jump1 > 0.0 && (fixed | weak) != 0 && (independent_rows(fixed) || weak != 0)) {
-    pb.E.resize(tie_row_count_, nv);
-    for (int i = 0; i < tie_row_count_; ++i) pb.E.row(i) = stage1_c_.row(tie_rows_[static_cast<std::size_t>(i)]);
-    pb.f.noalias() = pb.E * y1_;
+  // The variables in `mask` held at stage 1's answer, the others in their box.
+  const auto hold_at_y1 = [&](std::uint32_t mask) {
     for (int j = 0; j < nv; ++j) {
-      const bool fix = ((fixed >> j) & 1u) != 0;
+      const bool fix = ((mask >> j) & 1u) != 0;
       pb.lo[j] = fix ? y1_[j] : lo_[j];
       pb.hi[j] = fix ? y1_[j] : hi_[j];
     }
+  };
+  const bool near_tie = tie > 0.0 && jump1 > 0.0 && (fixed | weak) != 0 && (independent_rows(fixed) || weak != 0);
+  if (near_tie) {
+    // The later stages replace C and d: stage 1's are kept to measure the answer's jump.
+    stage1_c_ = pb.C;
+    stage1_d_ = pb.d;
+    pb.E.resize(tie_row_count_, nv);
+    for (int i = 0; i < tie_row_count_; ++i) pb.E.row(i) = stage1_c_.row(tie_rows_[static_cast<std::size_t>(i)]);
+    pb.f.noalias() = pb.E * y1_;
+    hold_at_y1(fixed);
     bool relaxed_capped = false;
     later_stages(false, relaxed_capped, iterations);
     tie_residual_ = stage1_d_;
@@ -1016,14 +1022,10 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
       return;
     }
   }
-  pb.E = stage1_c_;
-  pb.f.noalias() = stage1_c_ * y1_;
-  const std::uint32_t held = fixed | weak;
-  for (int j = 0; j < nv; ++j) {
-    const bool fix = ((held >> j) & 1u) != 0;
-    pb.lo[j] = fix ? y1_[j] : lo_[j];
-    pb.hi[j] = fix ? y1_[j] : hi_[j];
-  }
+  const bvls::Matrix& stage1 = near_tie ? stage1_c_ : pb.C;  // pb.C is still stage 1's otherwise
+  pb.E = stage1;
+  pb.f.noalias() = stage1 * y1_;
+  hold_at_y1(fixed | weak);
   later_stages(stage3_implied, capped, iterations);
 }
 
@@ -1066,14 +1068,14 @@ void Solver::later_stages(bool stage3_implied, bool& capped, int& iterations) no
 
 bool Solver::independent_rows(std::uint32_t fixed) noexcept {
   const int nv = h_ + m_;
-  // The rows of stage 1's matrix over the columns that may still move, packed.
+  // The rows of stage 1's matrix (still problem_.C) over the columns that may still move, packed.
   int nf = 0;
   for (int j = 0; j < nv; ++j) {
     if (((fixed >> j) & 1u) == 0) ++nf;
   }
   tie_work_.resize(m_, nf);
   for (int j = 0, c = 0; j < nv; ++j) {
-    if (((fixed >> j) & 1u) == 0) tie_work_.col(c++) = stage1_c_.col(j);
+    if (((fixed >> j) & 1u) == 0) tie_work_.col(c++) = problem_.C.col(j);
   }
   std::array<double, kMaxTask> left{};  // squared norm of each row's part not yet spanned
   double largest = 0.0;

@@ -210,7 +210,8 @@ class Solver {
   void optimal_stages(std::uint32_t locked, bool& capped, int& iterations) noexcept;
   // Stages 2 and 3 from stage 1's answer y1_, with the equality and bounds already in problem_.
   void later_stages(bool stage3_implied, bool& capped, int& iterations) noexcept;
-  // Pivoted Gram-Schmidt on the rows of stage 1's matrix over the variables not in `fixed`:
+  // Pivoted Gram-Schmidt on the rows of stage 1's matrix (problem_.C, before the later stages
+  // replace it) over the variables not in `fixed`:
   // fills tie_rows_ with the rows that stay independent beyond the tie tolerance; returns
   // true when a row was dropped that is not dependent to rounding (a near-tie).
   bool independent_rows(std::uint32_t fixed) noexcept;
@@ -267,7 +268,7 @@ class Solver {
   bvls::Vector x_stage_;                   // start point of each lexicographic stage
   bvls::Vector y1_;                        // stage 1's answer (scaled) and its working set
   std::array<bvls::Bound, bvls::kMaxVariables> y1_active_{};
-  bvls::Matrix stage1_c_;                  // stage 1's C and d: the jump of any answer
+  bvls::Matrix stage1_c_;                  // stage 1's C and d, kept when a near-tie is tried
   bvls::RowVector stage1_d_;
   bvls::Matrix tie_work_;                  // independent_rows' scratch (m x n)
   std::array<int, kMaxTask> tie_rows_{};   // rows kept by independent_rows, in pivot order
