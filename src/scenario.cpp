@@ -971,17 +971,16 @@ void Parser::parse_simulation(const Item& item, Scenario& s) {
     if (std::optional<Item> r = find(*controller, "ramp")) out.controller.ramp = duration(*r, true);
     if (std::optional<Item> r = find(*controller, "rate")) {
       out.controller.rate = number(*r);
-      const double steps = 1.0 / (out.controller.rate * out.timestep);  // timesteps per control step
-      if (!(out.controller.rate > 0.0) || !std::isfinite(out.controller.rate)) {
-        fail(*r, "must be > 0 Hz, got " + number_text(out.controller.rate));
-      }
-      if (steps < 1.0 - 1e-9) {
-        fail(*r, number_text(out.controller.rate) + " Hz is faster than the physics (timestep " +
-                     number_text(out.timestep) + " s: at most " + number_text(1.0 / out.timestep) + " Hz)");
-      }
-      if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
-        fail(*r, "1 / rate = " + number_text(1.0 / out.controller.rate) + " s is not a whole number of timesteps (" +
-                     number_text(out.timestep) + " s)");
+      std::size_t steps = 1;
+      switch (sim::control_rate_fit(out.controller.rate, out.timestep, steps)) {
+        case sim::RateFit::Fits: break;
+        case sim::RateFit::NotPositive: fail(*r, "must be > 0 Hz, got " + number_text(out.controller.rate));
+        case sim::RateFit::FasterThanPhysics:
+          fail(*r, number_text(out.controller.rate) + " Hz is faster than the physics (timestep " +
+                       number_text(out.timestep) + " s: at most " + number_text(1.0 / out.timestep) + " Hz)");
+        case sim::RateFit::NotWholeSteps:
+          fail(*r, "1 / rate = " + number_text(1.0 / out.controller.rate) +
+                       " s is not a whole number of timesteps (" + number_text(out.timestep) + " s)");
       }
     }
     if (std::optional<Item> ns = find(*controller, "null_space")) out.controller.null_space = boolean(*ns) ? 1 : 0;

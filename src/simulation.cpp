@@ -215,12 +215,9 @@ void check(const Settings& s, const Chain& chain, const ForceTask& task) {
   if (!(s.timestep > 0.0) || !std::isfinite(s.timestep)) bad("timestep must be > 0 s");
   if (!(s.duration > 0.0) || !std::isfinite(s.duration)) bad("duration must be > 0 s");
   if (s.duration / s.timestep > 1.0e7) bad("duration / timestep exceeds 1e7 steps");
-  if (s.controller.rate != 0.0) {
-    const double steps = 1.0 / (s.controller.rate * s.timestep);
-    if (!(s.controller.rate > 0.0) || !std::isfinite(s.controller.rate) || steps < 1.0 - 1e-9 ||
-        std::abs(steps - std::round(steps)) > 1e-9 * steps) {
-      bad("controller.rate must be > 0 Hz with 1 / rate a whole number of timesteps");
-    }
+  std::size_t control_steps = 1;
+  if (s.controller.rate != 0.0 && control_rate_fit(s.controller.rate, s.timestep, control_steps) != RateFit::Fits) {
+    bad("controller.rate must be > 0 Hz with 1 / rate a whole number of timesteps");
   }
   if (s.fault.joints.empty()) bad("fault.joints is empty");
   for (int j : s.fault.joints.joints()) {
@@ -347,8 +344,8 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
   const std::size_t steps = static_cast<std::size_t>(std::llround(s.duration / s.timestep));
   // Timesteps per control step: the Solver runs on the first compensating step and every
   // `control_every` after it; its answer is held in between (a digital controller's hold).
-  const std::size_t control_every =
-      s.controller.rate > 0.0 ? static_cast<std::size_t>(std::llround(1.0 / (s.controller.rate * s.timestep))) : 1;
+  std::size_t control_every = 1;  // rate 0: every step; else check() has made sure it fits
+  if (s.controller.rate != 0.0) (void)control_rate_fit(s.controller.rate, s.timestep, control_every);
   std::size_t compensating_steps = 0;
   out.samples.reserve(steps);
 

@@ -9,6 +9,9 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+#include <cstddef>
+
 namespace ftforce::sim {
 
 /// What the failing joint does from `Fault::at` on (docs/simulation.md).
@@ -91,5 +94,24 @@ struct Settings {
   double band_relative = 0.02;
   double band_absolute = 0.01;  ///< N
 };
+
+/// How a control rate (Hz, Controller::rate when not 0) fits the physics step (s).
+enum class RateFit {
+  Fits,               ///< 1 / rate is a whole number of timesteps
+  NotPositive,        ///< rate <= 0, NaN or infinite
+  FasterThanPhysics,  ///< 1 / rate is shorter than one timestep
+  NotWholeSteps,      ///< 1 / rate is not a whole number of timesteps
+};
+/// The fit, and in `steps` the timesteps per call of the Solver when it fits (else 1). One
+/// rule for the scenario's messages, Settings' check and the simulation loop.
+inline RateFit control_rate_fit(double rate, double timestep, std::size_t& steps) noexcept {
+  steps = 1;
+  if (!(rate > 0.0) || !std::isfinite(rate)) return RateFit::NotPositive;
+  const double per_call = 1.0 / (rate * timestep);
+  if (per_call < 1.0 - 1e-9) return RateFit::FasterThanPhysics;
+  if (std::abs(per_call - std::round(per_call)) > 1e-9 * per_call) return RateFit::NotWholeSteps;
+  steps = static_cast<std::size_t>(std::llround(per_call));
+  return RateFit::Fits;
+}
 
 }  // namespace ftforce::sim
