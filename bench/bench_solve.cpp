@@ -204,17 +204,22 @@ int tail(const std::string& spec) {
   std::vector<std::uint32_t> best(count, UINT32_MAX), all;
   std::vector<std::uint32_t> iterations(count, 0);
   all.reserve(count * static_cast<std::size_t>(passes));
+  // One timed iteration of the benchmark at `state`: ns, and the optimum's iterations in `its`.
+  const auto timed = [&](const Cooperation& state, int& its) {
+    const Clock::time_point t0 = Clock::now();
+    solver->set_state(state);
+    its = 0;
+    for (const bench::Call& call : c.calls) {
+      solver->solve(call.faults, call.strategy, *result);
+      its += call.strategy == Strategy::Optimal ? result->iterations : 0;
+    }
+    const Clock::time_point t1 = Clock::now();
+    return static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+  };
   for (int pass = 0; pass < passes; ++pass) {
     for (std::size_t i = 0; i < count; ++i) {
-      const Clock::time_point t0 = Clock::now();
-      solver->set_state(c.states[i]);
       int its = 0;
-      for (const bench::Call& call : c.calls) {
-        solver->solve(call.faults, call.strategy, *result);
-        its += call.strategy == Strategy::Optimal ? result->iterations : 0;
-      }
-      const Clock::time_point t1 = Clock::now();
-      const auto ns = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+      const std::uint32_t ns = timed(c.states[i], its);
       best[i] = std::min(best[i], ns);
       all.push_back(ns);
       iterations[i] = static_cast<std::uint32_t>(its);
@@ -231,28 +236,24 @@ int tail(const std::string& spec) {
   std::vector<std::uint32_t> same;
   same.reserve(all.size());
   for (std::size_t k = 0; k < all.size(); ++k) {
-    const Clock::time_point t0 = Clock::now();
-    solver->set_state(median_state);
-    for (const bench::Call& call : c.calls) solver->solve(call.faults, call.strategy, *result);
-    const Clock::time_point t1 = Clock::now();
-    same.push_back(static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count()));
+    int its = 0;
+    same.push_back(timed(median_state, its));
   }
   std::sort(same.begin(), same.end());
   std::sort(best.begin(), best.end());
   std::sort(all.begin(), all.end());
   std::sort(iterations.begin(), iterations.end());
-  const double med = percentile(best, 0.5), med_all = percentile(all, 0.5), med_same = percentile(same, 0.5);
   std::fprintf(stderr, "solve/%s/ftforce, %zu states x %d passes (ns)\n", name.c_str(), count, passes);
   std::fprintf(stderr, "%-28s %9s %9s %9s %9s %9s %12s\n", "", "median", "p90", "p99", "p99.9", "max", "p99.9/median");
-  std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f %11.2fx\n", "every sample", med_all, percentile(all, 0.9),
-               percentile(all, 0.99), percentile(all, 0.999), static_cast<double>(all.back()),
-               percentile(all, 0.999) / med_all);
-  std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f %11.2fx\n", "per-state minimum", med, percentile(best, 0.9),
-               percentile(best, 0.99), percentile(best, 0.999), static_cast<double>(best.back()),
-               percentile(best, 0.999) / med);
-  std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f %11.2fx\n", "median state, repeated", med_same,
-               percentile(same, 0.9), percentile(same, 0.99), percentile(same, 0.999), static_cast<double>(same.back()),
-               percentile(same, 0.999) / med_same);
+  const auto row = [](const char* label, const std::vector<std::uint32_t>& sorted) {
+    const double med = percentile(sorted, 0.5);
+    std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f %11.2fx\n", label, med, percentile(sorted, 0.9),
+                 percentile(sorted, 0.99), percentile(sorted, 0.999), static_cast<double>(sorted.back()),
+                 percentile(sorted, 0.999) / med);
+  };
+  row("every sample", all);
+  row("per-state minimum", best);
+  row("median state, repeated", same);
   std::fprintf(stderr, "%-28s %9.0f %9.0f %9.0f %9.0f %9.0f\n", "optimal iterations / state", percentile(iterations, 0.5),
                percentile(iterations, 0.9), percentile(iterations, 0.99), percentile(iterations, 0.999),
                static_cast<double>(iterations.back()));
