@@ -50,6 +50,11 @@ SolverOptions random_limits(test::Rng& rng, const Solver& probe, Prefer prefer) 
   return o;
 }
 
+// The tie tolerance in force units, as the Solver applies it: tie_tolerance (1 + |F| + |dF0|).
+double tie_of(const Solver& s, const Result& r) {
+  return s.options().tie_tolerance * (1.0 + s.weighted_norm(s.task_force()) + r.jump_at_fault_norm);
+}
+
 struct Certificate {
   double stationarity = 0;    // |gradient| on free variables
   double sign = 0;            // wrong-sign gradient on variables at a bound
@@ -158,8 +163,7 @@ TEST(Optimal, NeverWorseThanThePaperAndCertifiedOnRandomCases) {
     Solver tied_solver(c.chain, c.task, tied_options);
     Result tied;
     ASSERT_GE(static_cast<int>(tied_solver.solve(c.state, c.faults, Strategy::Optimal, tied)), 0) << "case " << i;
-    const double tie = tied_options.tie_tolerance *
-                       (1.0 + solver.weighted_norm(solver.task_force()) + opt.jump_at_fault_norm);
+    const double tie = tie_of(tied_solver, tied);
     EXPECT_LE(tied.final_jump_norm, opt.final_jump_norm + tie + tol) << "case " << i;
     EXPECT_GE(tied.final_jump_norm, opt.final_jump_norm - tol) << "case " << i;
     const auto first_objective = [&](const Result& r) {
@@ -308,7 +312,7 @@ TEST(Optimal, ANearTieIsBrokenByTheHumansLeastChangeOnBothSidesOfIt) {
       EXPECT_NEAR(std::abs(e.human_force[1]), 20.0, 1e-6) << q4;
     }
     EXPECT_NEAR(t.human_force[1], 10.0, 1e-9) << q4;
-    const double tie = tied.options().tie_tolerance * (1.0 + tied.task_force().norm() + t.jump_at_fault_norm);
+    const double tie = tie_of(tied, t);
     EXPECT_GE(t.final_jump_norm, e.final_jump_norm - 1e-12) << q4;
     EXPECT_LE(t.final_jump_norm, e.final_jump_norm + tie) << q4;
     EXPECT_GT(t.final_jump_norm, 28.55) << q4;
@@ -327,7 +331,7 @@ TEST(Optimal, ANearTieIsBrokenByTheHumansLeastChangeOnBothSidesOfIt) {
     tied.solve(moved, joint3, Strategy::Optimal, t);
     ftforce::heap::counting = false;
     EXPECT_EQ(ftforce::heap::calls.load(), 0) << i;
-    const double tie = tied.options().tie_tolerance * (1.0 + tied.task_force().norm() + t.jump_at_fault_norm);
+    const double tie = tie_of(tied, t);
     EXPECT_NEAR(t.human_force[1], 10.0, 1e-9) << i;
     EXPECT_LE(t.human_change.norm(), e.human_change.norm() + 1e-9) << i;
     EXPECT_LE(t.final_jump_norm, e.final_jump_norm + tie) << i;

@@ -290,10 +290,8 @@ def timeline(df, ax=None, *, summary: Optional[dict] = None, title: Optional[str
     """
     import matplotlib.pyplot as plt
 
-    if "t" not in df.columns:
-        raise ValueError("timeline: expected a simulation DataFrame (columns t, f_<component>, h_<component>)")
     components = [c[2:] for c in df.columns if c.startswith("f_")]
-    if not components:
+    if "t" not in df.columns or not components:
         raise ValueError("timeline: expected a simulation DataFrame (columns t, f_<component>, h_<component>)")
     if len(df) == 0:
         raise ValueError("timeline: the DataFrame has no rows")
