@@ -74,6 +74,7 @@ add_library(ftforce
   src/bundled.cpp
   src/scenario.cpp
   src/report.cpp
+  src/report_tables.cpp
   src/input.cpp
   src/number.cpp
   src/analysis.cpp

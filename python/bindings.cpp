@@ -1106,6 +1106,16 @@ PYBIND11_MODULE(_core, m) {
         py::arg("end") = py::none(), py::arg("threads") = 0, py::arg("format") = "csv",
         "Poses [begin, end) of a sweep as the text `ftforce sweep` writes (header included, global pose "
         "indices), solved in C++ threads (threads <= 0: the machine's cores) with the GIL released.");
+  m.def(
+      "_document_table",
+      [](const std::string& json, const std::string& format) {
+        if (format == "markdown") return report::document_to_markdown(json);
+        if (format == "latex") return report::document_to_latex(json);
+        value_error("format: '" + format + "' is not one of: markdown, latex");
+      },
+      py::arg("document"), py::arg("format"),
+      "A document's JSON text (solve's or faults') as `--format markdown|latex` writes it. Use "
+      "ftforce.to_markdown / to_latex. ValueError names the key of a text that is not such a document.");
   m.def("load_scenario", &load_scenario, py::arg("path"),
         "Read and validate a scenario file (docs/scenario-format.md). ScenarioError (a ValueError) names "
         "the file, line and key; FileNotFoundError for a missing file.");

@@ -150,6 +150,9 @@ Json report_json(const Report& r) {
   for (int j : r.task.joints) joints.push_back(j + 1);
   out["joints"] = joints;
   out["joint_names"] = r.joint_names;
+  Json joint_types = Json::array();
+  for (JointType type : r.joint_types) joint_types.push_back(to_string(type));
+  out["joint_types"] = joint_types;  // the unit of each torque: N m (revolute) or N (prismatic)
   out["task_force"] = numbers(r.task_force);
   out["manipulator_force"] = numbers(r.manipulator_force);
   out["human_force"] = numbers(r.human_force);

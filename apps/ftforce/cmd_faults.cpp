@@ -1,5 +1,5 @@
 // apps/ftforce/cmd_faults.cpp — `ftforce faults SCENARIO.yaml [--up-to K] [--format
-// table|json|csv] [--output PATH] [--strict]`: every fault set of the scenario (or every set of 1..K
+// table|json|csv|markdown|latex] [--output PATH] [--strict]`: every fault set of the scenario (or every set of 1..K
 // locked task joints) at the scenario's pose by each of its strategies, worst first, with a
 // summary (docs/analysis.md). The JSON is `solve`'s document with `faults[]` ranked and one
 // more object, `summary`. Exit 0, or 3 when some answers failed (the document is complete);
@@ -36,7 +36,7 @@ void register_faults(CLI::App& app, CommandRunner& run) {
       ->type_name("SCENARIO.yaml");
   sub->add_option("--up-to", options->up_to, "Every set of 1..K locked task joints instead of the scenario's faults")
       ->type_name("K");
-  add_format_option(*sub, options->format, {"table", "json", "csv"});
+  add_format_option(*sub, options->format, {"table", "json", "csv", "markdown", "latex"});
   add_output_option(*sub, options->output);
   sub->add_flag("--strict", options->strict,
                 "A manipulator.force the arm cannot make at this pose is an error (as on_unreachable: error)");
@@ -56,6 +56,10 @@ void register_faults(CLI::App& app, CommandRunner& run) {
       text = report::to_json(result);
     } else if (options->format == "csv") {
       text = report::to_csv(result);
+    } else if (options->format == "markdown") {
+      text = report::to_markdown(result);
+    } else if (options->format == "latex") {
+      text = report::to_latex(result);
     } else {
       text = report::to_ranking_table(result);
     }

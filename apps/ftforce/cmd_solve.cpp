@@ -1,4 +1,4 @@
-// apps/ftforce/cmd_solve.cpp — `ftforce solve SCENARIO.yaml [--format table|json|csv]
+// apps/ftforce/cmd_solve.cpp — `ftforce solve SCENARIO.yaml [--format table|json|csv|markdown|latex]
 // [--output PATH]`: runs every fault set and strategy of a scenario file through one Solver
 // and prints the results (formats: docs/scenario-format.md).
 //
@@ -35,7 +35,9 @@ std::string render(const report::Report& report, const std::string& format) {
   if (format == "json") return report::to_json(report);
   if (format == "csv") return report::to_csv(report);
   if (format == "table") return report::to_table(report);
-  throw UsageError("--format '" + format + "' is not one of: table, json, csv");
+  if (format == "markdown") return report::to_markdown(report);
+  if (format == "latex") return report::to_latex(report);
+  throw UsageError("--format '" + format + "' is not one of: table, json, csv, markdown, latex");
 }
 
 }  // namespace
@@ -46,7 +48,7 @@ void register_solve(CLI::App& app, CommandRunner& run) {
   sub->add_option("scenario", options->scenario, "Scenario file (YAML, docs/scenario-format.md)")
       ->required()
       ->type_name("SCENARIO.yaml");
-  add_format_option(*sub, options->format, {"table", "json", "csv"});
+  add_format_option(*sub, options->format, {"table", "json", "csv", "markdown", "latex"});
   add_output_option(*sub, options->output);
   sub->add_flag("--strict", options->strict,
                 "A manipulator.force the arm cannot make at this pose is an error (exit 2), not a warning "

@@ -1,6 +1,6 @@
 // ftforce/report.hpp — the results of a cooperation under faults, as `ftforce solve`, the
 // `paper` command and the analysis tools (ftforce/analysis.hpp, which runs them) print them: JSON (the contract in
-// docs/scenario-format.md), a fixed-width table and CSV.
+// docs/scenario-format.md), a fixed-width table, CSV, and Markdown and LaTeX tables.
 // Room: report layer. Reads Solver state and Results; nlohmann::json is a private
 // dependency (the API speaks std::string). Joints are 1-based in every output, jumps are
 // dF = F~ - F (after minus before), forces in N, moments and torques in N m.
@@ -129,5 +129,20 @@ void add_diagnostic_warnings(Report& report);
 [[nodiscard]] std::string to_csv(const Report& report);
 /// The CSV header's column names for this report's components and task joints.
 [[nodiscard]] std::vector<std::string> csv_columns(const Report& report);
+
+/// Tables a paper can take (src/report_tables.cpp; layouts in docs/scenario-format.md), units in
+/// every header, 4 decimals: for `solve` the forces per task component and the torques per task
+/// joint, before the fault and per fault set and strategy; for `faults` (a report with a
+/// summary) the ranking, one row per fault set, and the summary per strategy. Markdown: GitHub
+/// pipe tables after a line that says what they are. LaTeX: tabulars in booktabs style
+/// (\toprule, \midrule, \bottomrule, defined as \hline by \providecommand where booktabs is not
+/// loaded), the scenario, warnings and messages as % comments; the body is ASCII.
+[[nodiscard]] std::string to_markdown(const Report& report);
+[[nodiscard]] std::string to_latex(const Report& report);
+/// The same from the text of a JSON document of `ftforce solve` or `ftforce faults` (to_json's,
+/// as Python's ftforce.to_markdown / to_latex pass it). std::invalid_argument, naming the key
+/// ("document.faults[0].locked: ..."), for a text that is not such a document.
+[[nodiscard]] std::string document_to_markdown(const std::string& json);
+[[nodiscard]] std::string document_to_latex(const std::string& json);
 
 }  // namespace ftforce::report

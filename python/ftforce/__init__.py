@@ -43,7 +43,7 @@ from ._core import (  # noqa: F401  (re-exported API)
 __all__ = [
     "MAX_DOF", "MAX_TASK", "Chain", "Result", "Scenario", "ScenarioError", "Solver",
     "Status", "__version__", "dh", "load_scenario", "load_urdf", "robot", "robot_names",
-    "solve_scenario", "fault_table", "sweep", "simulate", "SimulationError",
+    "solve_scenario", "fault_table", "sweep", "simulate", "SimulationError", "to_markdown", "to_latex",
 ]
 
 
@@ -107,6 +107,54 @@ def fault_table(scenario, up_to=None) -> dict:
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     return _fault_table(scenario, up_to)
+
+
+def _document_table(document, fmt: str, function: str) -> str:
+    import json
+    from collections.abc import Mapping
+
+    from . import _core
+
+    if not isinstance(document, Mapping):
+        raise TypeError(f"{function}: document: expected the dict of ftforce.solve_scenario or ftforce.fault_table "
+                        f"(or json.load of ftforce solve/faults --format json), got {type(document).__name__}")
+    try:
+        text = json.dumps(document, allow_nan=False)
+    except ValueError:
+        raise ValueError(f"{function}: document: holds NaN or an infinite number (the documents write null "
+                         "for no bound)") from None
+    except TypeError as error:
+        raise TypeError(f"{function}: document: not JSON data ({error})") from None
+    return _core._document_table(text, fmt)
+
+
+def to_markdown(document) -> str:
+    """A document of ``solve_scenario`` or ``fault_table`` as Markdown tables (GitHub pipe tables).
+
+    The text of ``ftforce solve --format markdown`` (or ``faults``, for a document with a
+    ``summary``), by the same C++ function (``report::document_to_markdown``): for ``solve`` the
+    forces per task component and the torques per task joint, before the fault and per fault
+    set and strategy; for ``faults`` the ranking (one row per fault set, worst first) and the
+    summary per strategy. Units in every header; joints 1-based. ``ValueError`` naming the key
+    for a dict that is not such a document.
+
+    >>> print(ftforce.to_markdown(ftforce.fault_table("examples/scenarios/paper_case2.yaml", up_to=2)))
+    """
+    return _document_table(document, "markdown", "to_markdown")
+
+
+def to_latex(document) -> str:
+    """A document of ``solve_scenario`` or ``fault_table`` as LaTeX tabulars in booktabs style.
+
+    The text of ``ftforce solve --format latex`` (or ``faults``), by the same C++ function
+    (``report::document_to_latex``): the tables of ``to_markdown`` with ``\\toprule``,
+    ``\\midrule`` and ``\\bottomrule`` (defined as ``\\hline`` where the paper does not load
+    booktabs), units in the headers, the scenario and its warnings as ``%`` comments. The body is
+    ASCII, so it compiles with LaTeX's base packages; ``\\input`` it inside a ``table``.
+
+    >>> open("case2.tex", "w").write(ftforce.to_latex(ftforce.solve_scenario("examples/scenarios/paper_case2.yaml")))
+    """
+    return _document_table(document, "latex", "to_latex")
 
 
 def simulate(scenario):

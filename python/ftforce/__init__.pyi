@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 from ._core import (MAX_DOF as MAX_DOF, MAX_TASK as MAX_TASK, Chain as Chain, Result as Result,
                     Scenario as Scenario, ScenarioError as ScenarioError, SimulationError as SimulationError,
@@ -18,6 +18,8 @@ Grid = Union[str, Sequence[Tuple[int, float, float, int]]]
 
 def simulate(scenario: Union[Scenario, PathLike]) -> Tuple[Any, Dict[str, Any]]: ...
 def fault_table(scenario: Union[Scenario, PathLike], up_to: Optional[int] = None) -> Dict[str, Any]: ...
+def to_markdown(document: Mapping[str, Any]) -> str: ...
+def to_latex(document: Mapping[str, Any]) -> str: ...
 def sweep(scenario: Union[Scenario, PathLike], grid: Optional[Grid] = None, samples: Optional[int] = None,
           seed: Optional[int] = None, path: Optional[PathLike] = None, threads: Optional[int] = None,
           per_fault: bool = False) -> Any: ...  # a pandas.DataFrame
