@@ -3,6 +3,8 @@
 #   make test  installs what is missing, builds, and runs the whole suite (also under ASan+UBSan,
 #              the fuzz targets over their corpus, and a check of the Debian package)
 #   make package  builds build/ftforce_<version>_<arch>.deb
+#   make gallery  redraws every figure of docs/gallery.md into docs/images (examples/python)
+#   make figure-baselines  rewrites the baseline images of tests/python/test_plot.py, on purpose
 BUILD      ?= build
 BUILD_SAN  ?= build-sanitize
 BUILD_FUZZ ?= build-fuzz
@@ -15,7 +17,8 @@ DEPS := cmake make g++ clang libclang-rt-14-dev libeigen3-dev liburdfdom-dev lib
         python3-distributed
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build run test test-fast test-sanitize test-fuzz test-package package bench clean
+.PHONY: all deps build run test test-fast test-sanitize test-fuzz test-package package bench clean gallery \
+        figure-baselines
 
 all: build
 
@@ -67,6 +70,20 @@ test-package: package
 	bash tests/package/check_deb.sh $(BUILD)/ftforce_*.deb
 
 test: test-fast test-package test-sanitize test-fuzz
+
+# The figures of docs/gallery.md, each drawn by its script in examples/python (the scripts that
+# write no picture print only). Debian's python3, the package built in $(BUILD).
+GALLERY := 03_fault_map.py 04_arm_drawing.py 05_distributed_sweep.py 06_simulation_timeline.py \
+           07_fault_ranking.py 08_path_profile.py
+gallery: build
+	for script in $(GALLERY); do \
+	  PYTHONPATH=$(BUILD)/python MPLBACKEND=Agg /usr/bin/python3 examples/python/$$script docs/images || exit 1; \
+	done
+
+# After a change to a figure that is meant: look at the new images before committing them.
+figure-baselines: build
+	FTFORCE_REGENERATE_BASELINES=1 PYTHONPATH=$(BUILD)/python MPLBACKEND=Agg PYTHONDONTWRITEBYTECODE=1 \
+	  FTFORCE_CLI=$(BUILD)/ftforce /usr/bin/python3 -m pytest tests/python/test_plot.py -q -p no:cacheprovider -k baseline
 
 bench: build
 	./$(BUILD)/bench/ftforce_bench --benchmark_repetitions=5

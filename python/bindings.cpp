@@ -193,6 +193,13 @@ std::vector<std::string> component_names(const ForceTask& task) {
   return out;
 }
 
+// W's diagonal: task.weights, or all 1 when the task gives none.
+std::vector<double> task_weights(const ForceTask& task) {
+  std::vector<double> out(task.components.size(), 1.0);
+  for (std::size_t i = 0; i < out.size() && i < task.weights.size(); ++i) out[i] = task.weights[i];
+  return out;
+}
+
 std::vector<std::string> joint_names(const Chain& chain) {
   std::vector<std::string> out;
   for (const Joint& j : chain.joints()) out.push_back(j.name);
@@ -726,6 +733,15 @@ py::dict sweep_plan(const Scenario& scenario, const std::string& grid, const std
     if (plan.text_column(c)) text.append(plan.columns()[c]);
   }
   out["text_columns"] = text;
+  // What the numbers are in, for the plots' labels (ftforce.sweep keeps it in df.attrs).
+  py::dict units;
+  units["angle_unit"] = std::string(to_string(scenario.angle_unit));
+  std::vector<std::string> types;
+  for (const Joint& j : scenario.chain.joints()) types.emplace_back(to_string(j.type));
+  units["joint_types"] = types;
+  units["components"] = component_names(scenario.task);
+  units["weights"] = task_weights(scenario.task);
+  out["units"] = units;
   return out;
 }
 
@@ -1040,6 +1056,9 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("frame", [](const Scenario& s) { return std::string(to_string(s.task.frame)); },
                              "'tool' or 'base'.")
       .def_property_readonly("q", [](const Scenario& s) { return to_numpy(s.state.q); }, "Joint values (n,), rad / m.")
+      .def_property_readonly("weights", [](const Scenario& s) { return task_weights(s.task); },
+                             "The task's weights, one per component (all 1 unless task.weights gives them): every "
+                             "jump norm is ||W dF||.")
       .def_property_readonly("angle_unit", [](const Scenario& s) { return std::string(to_string(s.angle_unit)); },
                              "'deg' or 'rad': the unit the file wrote its angles in (and the sweep's q columns use).")
       .def_property_readonly("manipulator_force", [](const Scenario& s) { return optional_vector(s.state.manipulator_force); },

@@ -3,8 +3,8 @@
 A grid over joints 2 and 3 around Case II's pose (q2 = 60 deg, q3 = 10 deg), every single
 fault of the arm joints at each pose, the three strategies (ftforce.sweep: the C++
 sweep, the same rows as `ftforce sweep --grid 2:30:90:25,3:-20:40:25`). The map shows the
-optimal strategy's worst final jump over the fault sets, the scenario's pose marked; a second
-panel how many fault sets it recovers fully.
+optimal strategy's worst final jump over the fault sets (N), the scenario's pose marked; a second
+panel how many fault sets it recovers fully (one colour per count).
 
 Writes fault_map_puma560_case2.png into the folder given as the first argument (default: the
 current folder). Run from the project folder:
@@ -34,16 +34,16 @@ with tempfile.TemporaryDirectory() as scratch:
     scenario = ftforce.load_scenario(path)
     df = ftforce.sweep(scenario, grid="2:30:90:25,3:-20:40:25")  # 625 poses, 3 fault sets each
 
-fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.8))
+# ftforce's style for the figure too (its axes' ticks), and constrained layout: the colour bars
+# and their labels keep clear of the next panel.
+with ftforce.plot.style():
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.4), layout="constrained")
 ftforce.plot.fault_map(df, x="q2", y="q3", value="optimal_worst_final_jump", ax=left, scenario=scenario,
-                       title="optimal: worst final jump over the 3 single faults")
+                       title="Optimal: worst final jump over the 3 single faults")
 ftforce.plot.fault_map(df, x="q2", y="q3", value="optimal_recoverable", ax=right, scenario=scenario,
-                       title="optimal: fault sets recovered fully")
-for ax in (left, right):
-    ax.set_xlabel("q2 [deg]")
-    ax.set_ylabel("q3 [deg]")
+                       title="Optimal: single faults recovered fully")
 out = folder / "fault_map_puma560_case2.png"
-fig.savefig(out, dpi=80, bbox_inches="tight")
+fig.savefig(out, dpi=90)
 plt.close(fig)
 answered = df[df["status"] == "ok"]
 best = int(answered["optimal_recoverable"].max())

@@ -234,8 +234,12 @@ def _frame(text: str, plan: dict):
 
     text_columns = set(plan["text_columns"])
     numeric = [c for c in plan["columns"] if c not in text_columns]
-    return pd.read_csv(io.StringIO(text), dtype={c: str for c in text_columns}, keep_default_na=False,
-                       na_values={c: [""] for c in numeric}, float_precision="round_trip")
+    df = pd.read_csv(io.StringIO(text), dtype={c: str for c in text_columns}, keep_default_na=False,
+                     na_values={c: [""] for c in numeric}, float_precision="round_trip")
+    # What the numbers are in (angle unit, joint types, task components, weights): ftforce.plot
+    # labels its axes from it. Plain data, so that the DataFrame still pickles.
+    df.attrs["ftforce"] = dict(plan.get("units", {}))
+    return df
 
 
 def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None, per_fault=False):

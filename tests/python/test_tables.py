@@ -206,3 +206,11 @@ def test_a_state_without_an_answer_is_a_table_that_says_so(tmp_path):
     assert "no answer before the fault: infeasible\\_before\\_fault: the pre-fault human force fz" in text
     latex_tabulars(ftforce.to_latex(solved))
 
+
+def test_the_gallery_shows_the_commands_output():
+    """docs/gallery.md's Markdown table is what its command prints today."""
+    gallery = (SOURCE_DIR / "docs" / "gallery.md").read_text()
+    start = "<!-- output of: ftforce faults examples/scenarios/paper_case2.yaml --up-to 2 --format markdown -->\n"
+    shown = gallery[gallery.index(start) + len(start):gallery.index("<!-- end of output -->")]
+    assert shown == cli_text("faults", "examples/scenarios/paper_case2.yaml", "--up-to", "2", "--format", "markdown")
+    assert len(pipe_tables(shown)) == 2
