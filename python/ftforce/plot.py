@@ -674,8 +674,12 @@ def fault_map(df, x: Optional[str] = None, y: Optional[str] = None, value: str =
         if found is None:
             raise ValueError(f"{function}: x, y: the sweep does not vary two pose columns (a map needs a 2-D grid; "
                              "path_profile draws one along its poses)")
-        x = found[0] if x is None else x
-        y = found[1] if y is None and found[1] != x else (found[0] if y is None else y)
+        if x is None and y is None:
+            x, y = found
+        elif x is None:
+            x = found[0] if found[0] != y else found[1]
+        else:
+            y = found[1] if found[1] != x else found[0]
     if x == y:
         raise ValueError(f"{function}: x and y: both are {_shown(x)}; a map needs two different columns")
     xs_all = _numeric(df, x, "x", function)

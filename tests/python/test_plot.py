@@ -181,6 +181,12 @@ def test_map_labels_in_words_with_units():
     assert bar.norm.vmin == 0.0  # a jump norm's bar starts at zero: recovered is the bar's end
     assert ax.get_title().startswith("Optimal: worst final jump")
     plt.close(ax.figure)
+    ax = ftforce.plot.fault_map(df, x="q3")  # the other varying column for y
+    assert ax.get_xlabel().startswith("joint 3") and ax.get_ylabel().startswith("joint 2")
+    plt.close(ax.figure)
+    ax = ftforce.plot.fault_map(df, y="q2")
+    assert ax.get_xlabel().startswith("joint 3") and ax.get_ylabel().startswith("joint 2")
+    plt.close(ax.figure)
     df.attrs["ftforce"] = dict(df.attrs["ftforce"], angle_unit="rad", weights=[1.0, 1.0, 10.0])
     ax = ftforce.plot.fault_map(df)
     assert ax.get_xlabel() == "joint 2 angle q2 (rad)"
