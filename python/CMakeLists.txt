@@ -45,4 +45,12 @@ if(FTFORCE_BUILD_TESTS)
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(python_tests PROPERTIES TIMEOUT 300 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;MPLCONFIGDIR=${PROJECT_BINARY_DIR}/python-tests/matplotlib;FTFORCE_CLI=$<TARGET_FILE:ftforce_cli>;FTFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # The docs' examples (tests/docs, docs/testing.md#checked-examples): every console, sh and
+  # python block of README.md and docs/*.md run and its shown output compared; the reference
+  # tables against the program. FTFORCE_UPDATE_DOCS=1 ctest -R doc_examples rewrites outputs.
+  add_test(NAME doc_examples
+           COMMAND ${Python3_EXECUTABLE} -m pytest ${PROJECT_SOURCE_DIR}/tests/docs -q -p no:cacheprovider
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(doc_examples PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;MPLCONFIGDIR=${PROJECT_BINARY_DIR}/python-tests/matplotlib;FTFORCE_CLI=$<TARGET_FILE:ftforce_cli>;FTFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR};FTFORCE_BUILD_DIR=${PROJECT_BINARY_DIR};FTFORCE_WITH_MUJOCO=${FTFORCE_WITH_MUJOCO}")
 endif()
