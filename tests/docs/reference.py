@@ -131,6 +131,15 @@ def column_names(columns: list[str]) -> set[str]:
     return out
 
 
+def csv_names(columns: list[str]) -> set[str]:
+    """`solve`'s CSV columns as scenario-format.md writes them: `final_jump_<c>`, `torque_j<j>`."""
+    out = set()
+    for column in columns:
+        column = re.sub(r"_(fx|fy|fz|mx|my|mz)$", "_<c>", column)
+        out.add(re.sub(r"_j[0-9]+$", "_j<j>", column))
+    return out
+
+
 def series_names(columns: list[str], components: list[str]) -> set[str]:
     """A simulation's series columns as simulation.md writes them: `f_<c>`, `tau_<j>`."""
     out = set()

@@ -167,3 +167,21 @@ def test_no_doc_counts_the_suites_tests(document):
         if m:
             problems.append(f"{rel(document)}:{number}: {m.group(0)!r}: say that every test passed, not how many")
     _fail(problems, "counts of the tests")
+
+
+@pytest.mark.parametrize("document", [*DOCUMENTS, BENCHMARKS], ids=rel)
+def test_no_table_is_split_by_a_blank_line(document):
+    """A row after a blank line under a table renders as text, outside the table (issue 27,
+    row 10: scenario-format.md's `simulation` key)."""
+    lines = document.read_text(encoding="utf-8").split("\n")
+    problems = []
+    fence = False
+    for i, line in enumerate(lines):
+        if re.match(r"^ {0,3}(```|~~~)", line):
+            fence = not fence
+        if fence or i < 2 or not line.startswith("|") or lines[i - 1].strip() or not lines[i - 2].startswith("|"):
+            continue
+        if not (i + 1 < len(lines) and re.match(r"^\|\s*:?-{3,}", lines[i + 1])):
+            problems.append(f"{rel(document)}:{i + 1}: a table row after a blank line, outside its table: "
+                            "remove the blank line above it")
+    _fail(problems, "tables split by a blank line")

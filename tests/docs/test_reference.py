@@ -99,12 +99,20 @@ def _observed(kind: str, tmp) -> tuple[dict[str, set[str]], list[str]]:
             runs.append(["sweep", *args, *extra, "--format", "json"])
             document = reference.run_json(CLI, runs[-1], SOURCE_DIR)
             out.setdefault(reference.TOP, set()).update(reference.column_names(document["columns"]))
+    elif kind == "solve-csv":
+        no_state = _case2_variant(tmp, "csv_no_state.yaml", "force: [5, 10, 5]", "force: [5, 10, 25]")
+        for args in (["examples/scenarios/paper_case2.yaml"], ["examples/scenarios/panda_wrench.yaml"],
+                     ["examples/scenarios/inline_dh_arm.yaml"], [str(no_state)]):
+            runs.append(["solve", *args, "--format", "csv"])
+            run = subprocess.run([str(CLI), *runs[-1]], cwd=SOURCE_DIR, capture_output=True, text=True, timeout=60)
+            header = next(line for line in run.stdout.split("\n") if line and not line.startswith("#"))
+            out.setdefault(reference.TOP, set()).update(reference.csv_names(header.split(",")))
     else:
         raise AssertionError(kind)
     return out, [" ".join(r) for r in runs]
 
 
-KINDS = ["solve", "robots", "kinematics", "paper", "sweep", "sweep-per-fault"] + (
+KINDS = ["solve", "solve-csv", "robots", "kinematics", "paper", "sweep", "sweep-per-fault"] + (
     ["simulate", "simulate-series"] if WITH_MUJOCO else [])
 TABLES = reference.key_tables(DOCUMENTS)
 
