@@ -10,11 +10,13 @@ against it (issue 27's rows that no example can show):
 """
 from __future__ import annotations
 
+import os
 import re
+import subprocess
 
 import pytest
 
-from conftest import DOCUMENTS, SOURCE_DIR, rel
+from conftest import CLI, DOCUMENTS, SOURCE_DIR, rel
 
 BENCHMARKS = SOURCE_DIR / "BENCHMARKS.md"
 BLOCK = re.compile(r"<!-- figures: (?P<name>[a-z-]+) -->\n(?P<text>.*?)\n<!-- end figures -->", re.S)
@@ -185,3 +187,38 @@ def test_no_table_is_split_by_a_blank_line(document):
             problems.append(f"{rel(document)}:{i + 1}: a table row after a blank line, outside its table: "
                             "remove the blank line above it")
     _fail(problems, "tables split by a blank line")
+
+
+def test_sweep_memory_stays_flat_in_the_number_of_poses(tmp_path):
+    """analysis.md: the rows go out through a bounded window, so 40,000 poses need no more memory
+    than 5,000 (had the rows been kept, 35,000 more rows of Case II would add megabytes)."""
+    peaks = {}
+    for samples in (5000, 40000):
+        child = subprocess.Popen([str(CLI), "sweep", "examples/scenarios/paper_case2.yaml", "--samples", str(samples),
+                                  "--threads", "2", "--output", str(tmp_path / "rows.csv")], cwd=SOURCE_DIR)
+        _, status, usage = os.wait4(child.pid, 0)
+        assert status == 0
+        peaks[samples] = usage.ru_maxrss  # kB
+        assert sum(1 for _ in open(tmp_path / "rows.csv")) == samples + 1
+    assert peaks[40000] <= peaks[5000] + 1024, f"peak resident kB by sample count: {peaks}"
+
+
+def test_the_examples_list_says_what_the_scripts_do():
+    """docs/python.md's list of examples/python: every script listed, and every number an entry
+    gives (poses, grid sizes, chunks) is in the script (row 22: 20 000 poses, 2 000 checked)."""
+    python = (SOURCE_DIR / "docs" / "python.md").read_text(encoding="utf-8")
+    examples = python[python.index("\n## Examples\n"):python.index("\n## Tests\n")]
+    entries = dict(re.findall(r"^- `(\d\d_\w+\.py)[^`]*`: (.*?)(?=^- `|\Z)", examples, re.M | re.S))
+    problems = []
+    scripts = sorted(p.name for p in (SOURCE_DIR / "examples" / "python").glob("*.py"))
+    for script in scripts:
+        if script not in entries:
+            problems.append(f"docs/python.md's Examples list has no entry for examples/python/{script}")
+            continue
+        source = (SOURCE_DIR / "examples" / "python" / script).read_text(encoding="utf-8").replace("_", "")
+        for number in re.findall(r"\b\d{1,3}(?: \d{3})+\b|\b\d{3,}\b", re.sub(r"`[^`]*\.py[^`]*`", "", entries[script])):
+            if number.replace(" ", "") not in source:
+                problems.append(f"docs/python.md: the entry of {script} says {number!r}, which the script does not have")
+    for script in sorted(set(entries) - set(scripts)):
+        problems.append(f"docs/python.md lists {script}, which examples/python does not have")
+    _fail(problems, "docs/python.md's list of examples")
