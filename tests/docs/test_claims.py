@@ -88,11 +88,15 @@ def test_quoted_figures_are_copies(document):
             problems.append(f"{rel(document)}:{line}: the `{name}` figures differ from BENCHMARKS.md's: copy them "
                             "from there (the block between `<!-- figures: NAME -->` and `<!-- end figures -->`)")
     if document != BENCHMARKS:
-        outside = BLOCK.sub("", text)
-        for line_number, line in enumerate(outside.split("\n"), start=1):
-            if re.search(r"\b\d[\d.,]* (?:us|ns)\b(?! target)|real-time factor of \d", line):
-                problems.append(f"{rel(document)}: a timing outside a figures block ({line.strip()[:70]!r}): quote "
-                                "BENCHMARKS.md's `<!-- figures: NAME -->` block instead")
+        # A paragraph that records a run with its date (testing.md's results) is a record, not a quote.
+        for paragraph in re.split(r"\n\s*\n", BLOCK.sub("", text)):
+            if re.search(r"\b\d{1,2} [A-Z][a-z]{2} 20\d\d\b|\b20\d\d-\d\d-\d\d\b", paragraph):
+                continue
+            for line in paragraph.split("\n"):
+                if re.search(r"\b\d[\d.,]* (?:us|ns)\b(?! target)|real-time factor of \d", line):
+                    problems.append(f"{rel(document)}: a timing outside a figures block and without a date "
+                                    f"({line.strip()[:70]!r}): quote BENCHMARKS.md's `<!-- figures: NAME -->` block, "
+                                    "or say when and where it was measured")
     _fail(problems, f"{rel(document)}'s benchmark figures")
 
 
