@@ -2,8 +2,8 @@
 
 Where the program is (ctest passes FTFORCE_CLI, FTFORCE_SOURCE_DIR, FTFORCE_BUILD_DIR and
 FTFORCE_WITH_MUJOCO), which documents are checked, and one sandbox per document: a temporary
-folder that looks like the project folder (a copy of examples/, links to the rest of the tree
-and to the build folder, `ftforce` on PATH), where that document's examples run in order.
+folder that looks like the project folder (a copy of the tree without .git, a link to the build
+folder, `ftforce` on PATH), where that document's examples run in order.
 With FTFORCE_UPDATE_DOCS=1 the console blocks whose output changed are rewritten in place at
 the end of the run (the masks that still match are kept): review the diff before committing.
 """
@@ -50,13 +50,15 @@ class Sandbox:
         for folder in (self.work, self.bin, self.home):
             folder.mkdir()
         (self.bin / "ftforce").symlink_to(CLI)
+        # A copy of the tree (about 3 MB), so that no example can write into the checkout;
+        # only the build folder is a link (the examples run its programs).
         for entry in SOURCE_DIR.iterdir():
-            if entry.name in (".git", "build") or entry.name.startswith("build"):
+            if entry.name == ".git" or entry.name.startswith("build") or entry.resolve() == BUILD_DIR:
                 continue
-            if entry.name == "examples":
+            if entry.is_dir() and not entry.is_symlink():
                 shutil.copytree(entry, self.work / entry.name, symlinks=True)
             else:
-                (self.work / entry.name).symlink_to(entry)
+                shutil.copy2(entry, self.work / entry.name, follow_symlinks=False)
         (self.work / "build").symlink_to(BUILD_DIR)
 
     def env(self) -> dict[str, str]:
