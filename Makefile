@@ -2,7 +2,7 @@
 #   make run   installs what is missing, builds, and runs the main job (the paper's case studies)
 #   make test  installs what is missing, builds, and runs the whole suite (also under ASan+UBSan,
 #              the fuzz targets over their corpus, and a check of the Debian package)
-#   make package  builds build/ftforce_<version>_<arch>.deb
+#   make package  builds the Debian packages build/<package>_<version>_<arch>.deb (cmake/ftforcePackage.cmake)
 BUILD      ?= build
 BUILD_SAN  ?= build-sanitize
 BUILD_FUZZ ?= build-fuzz
@@ -10,7 +10,7 @@ JOBS       ?= $(shell nproc)
 # Debian packages the build needs, by name (see README "Dependencies").
 DEPS := cmake make g++ clang libclang-rt-14-dev libeigen3-dev liburdfdom-dev libyaml-cpp-dev \
         nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libmujoco-dev \
-        dpkg-dev file \
+        dpkg-dev file pkgconf \
         python3-dev pybind11-dev python3-numpy python3-pandas python3-matplotlib python3-pytest python3-hypothesis \
         python3-distributed
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -40,11 +40,12 @@ test-fast: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The suite again under AddressSanitizer + UndefinedBehaviorSanitizer (fewer random cases:
-# the property tests read FTFORCE_CASES_SCALE).
+# the property tests read FTFORCE_CASES_SCALE). Without the shared library: the tests link the
+# static one, and the consumer tests that use the shared one do not run in this build.
 test-sanitize: deps
 	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
 	  -DFTFORCE_SANITIZE=ON -DFTFORCE_EIGEN_NO_MALLOC=ON -DFTFORCE_BUILD_BENCH=OFF \
-	  -DFTFORCE_BUILD_PYTHON=OFF
+	  -DFTFORCE_BUILD_PYTHON=OFF -DFTFORCE_BUILD_SHARED=OFF
 	cmake --build $(BUILD_SAN) -j $(JOBS)
 	cd $(BUILD_SAN) && FTFORCE_CASES_SCALE=0.1 ctest --output-on-failure -j $(JOBS)
 
@@ -53,18 +54,18 @@ test-sanitize: deps
 # libFuzzer targets (clang), run over their seed corpus only: seconds, not minutes.
 test-fuzz: deps
 	CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTFORCE_BUILD_FUZZ=ON \
-	  -DFTFORCE_BUILD_TESTS=OFF -DFTFORCE_BUILD_BENCH=OFF -DFTFORCE_BUILD_PYTHON=OFF
+	  -DFTFORCE_BUILD_TESTS=OFF -DFTFORCE_BUILD_BENCH=OFF -DFTFORCE_BUILD_PYTHON=OFF -DFTFORCE_BUILD_SHARED=OFF
 	cmake --build $(BUILD_FUZZ) -j $(JOBS)
 	cmake --build $(BUILD_FUZZ) --target fuzz-smoke
 
-# The .deb (CPack), then its contents, its computed Depends and its CLI, extracted into a
-# temporary folder: nothing is installed on the machine.
+# The .debs (CPack, one per component), then their contents, their Depends, and the CLI,
+# Python and a find_package build, extracted into a temporary folder: nothing is installed.
 package: build
-	rm -f $(BUILD)/ftforce_*.deb
+	rm -f $(BUILD)/*.deb
 	cmake --build $(BUILD) --target package
 
 test-package: package
-	bash tests/package/check_deb.sh $(BUILD)/ftforce_*.deb
+	bash tests/package/check_deb.sh $(BUILD)/*.deb
 
 test: test-fast test-package test-sanitize test-fuzz
 

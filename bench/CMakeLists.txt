@@ -6,6 +6,14 @@ file(GLOB FTFORCE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 if(FTFORCE_BENCH_SOURCES)
   add_executable(ftforce_bench ${FTFORCE_BENCH_SOURCES})
   target_include_directories(ftforce_bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-  target_link_libraries(ftforce_bench PRIVATE ftforce ${orocos_kdl_LIBRARIES} benchmark::benchmark)
+  target_link_libraries(ftforce_bench PRIVATE ftforce ftforce_sim ${orocos_kdl_LIBRARIES} benchmark::benchmark)
   target_compile_options(ftforce_bench PRIVATE ${FTFORCE_WARNINGS})
+endif()
+# The solve benchmarks against the shared library (libftforce.so), for the static/shared
+# comparison in BENCHMARKS.md: `cmake --build build --target ftforce_bench_shared`.
+if(TARGET ftforce_shared)
+  add_executable(ftforce_bench_shared EXCLUDE_FROM_ALL bench_solve.cpp baseline.cpp)
+  target_include_directories(ftforce_bench_shared PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(ftforce_bench_shared PRIVATE ftforce_shared ${orocos_kdl_LIBRARIES} benchmark::benchmark)
+  target_compile_options(ftforce_bench_shared PRIVATE ${FTFORCE_WARNINGS})
 endif()

@@ -27,10 +27,6 @@
 #include <thread>
 #include <vector>
 
-#ifndef FTFORCE_VERSION
-#define FTFORCE_VERSION "0.0.0"
-#endif
-
 namespace py = pybind11;
 using namespace ftforce;
 
@@ -777,7 +773,7 @@ std::pair<std::string, std::string> simulate_text(const Scenario& scenario) {
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "ftforce's C++ core (pybind11). Use the `ftforce` package, which re-exports all of this.";
-  m.attr("__version__") = FTFORCE_VERSION;
+  m.attr("__version__") = ftforce::version();
   m.attr("MAX_DOF") = kMaxDof;
   m.attr("MAX_TASK") = kMaxTask;
 

@@ -1,9 +1,15 @@
 // src/bundled.cpp — see bundled.hpp. The table below mirrors robots/README.md; a test
-// checks that the folder and the table list the same files.
+// checks that the folder and the table list the same files. FTFORCE_FALLBACK_ROBOTS_DIR
+// comes from the build (CMakeLists.txt), "" when none.
 #include "ftforce/bundled.hpp"
 
 #include <dlfcn.h>
 
+#ifndef FTFORCE_FALLBACK_ROBOTS_DIR
+#define FTFORCE_FALLBACK_ROBOTS_DIR ""
+#endif
+
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -70,6 +76,10 @@ std::vector<std::string> search_dirs() {
       folder = folder.parent_path();
     }
   }
+  // Last, the folder the library was built to find (the Debian package's): a program that
+  // linked the static library and runs outside the install prefix still finds the files.
+  const std::string fallback = FTFORCE_FALLBACK_ROBOTS_DIR;
+  if (!fallback.empty() && std::find(dirs.begin(), dirs.end(), fallback) == dirs.end()) dirs.push_back(fallback);
   return dirs;
 }
 

@@ -21,6 +21,7 @@
 // by Ctrl-C exits 130. Anything that is not a std::exception exits 70 (EX_SOFTWARE) with
 // "ftforce: internal error".
 #include "cli_common.hpp"
+#include "ftforce/version.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
   try {
     CLI::App app{"ftforce: keep a cooperative force steady when a robot joint locks", "ftforce"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", std::string("ftforce ") + FTFORCE_VERSION, "Print the version and exit");
+    app.set_version_flag("--version", std::string("ftforce ") + ftforce::version(), "Print the version and exit");
     CommandRunner run;
     register_all(app, run);
     try {

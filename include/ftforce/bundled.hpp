@@ -5,10 +5,14 @@
 // Where the bundled folder is: the folder named by the environment variable
 // FTFORCE_ROBOTS_DIR when it is set, then `share/ftforce/robots` in the folder of the
 // binary that runs this code (the executable, or the shared object it is linked into) or
-// in one of its four parent folders, nearest first. So an installed `P/bin/ftforce` finds
-// `P/share/ftforce/robots`, a Python module in `P/lib/python3/dist-packages/ftforce/` finds
-// the same, and a binary of a build folder finds `build/share/ftforce/robots`, which the
-// build links to the source tree's robots/. No path of the building machine is compiled in.
+// in one of its four parent folders, nearest first, and last the folder the library was
+// built for (FTFORCE_FALLBACK_ROBOTS_DIR, by default the Debian package's
+// /usr/share/ftforce/robots). So an installed `P/bin/ftforce` finds `P/share/ftforce/robots`,
+// a Python module in `P/lib/python3/dist-packages/ftforce/` finds the same, a program
+// anywhere that links `P/lib/libftforce.so` finds it from the library's own place, and a
+// binary of a build folder finds `build/share/ftforce/robots`, which the build links to the
+// source tree's robots/. A program that links the static library and runs outside the
+// prefix finds the package's folder, or the one FTFORCE_ROBOTS_DIR names.
 #pragma once
 
 #include <string>

@@ -9,3 +9,4 @@
 #include "ftforce/solver.hpp"
 #include "ftforce/task.hpp"
 #include "ftforce/urdf.hpp"
+#include "ftforce/version.hpp"
