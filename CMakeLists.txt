@@ -89,6 +89,7 @@ set(FTFORCE_CORE_SOURCES
   src/bundled.cpp
   src/scenario.cpp
   src/report.cpp
+  src/report_tables.cpp
   src/input.cpp
   src/number.cpp
   src/analysis.cpp
