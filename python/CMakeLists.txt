@@ -44,10 +44,12 @@ install(FILES ${FTFORCE_PYTHON_FILES} DESTINATION ${FTFORCE_PYTHON_INSTALL_DIR}/
 # The pytest suite (tests/python), run by ctest beside the C++ one. It writes only to pytest's
 # tmp_path: no cache provider, no bytecode, the hypothesis database off (conftest.py), and
 # matplotlib's font cache in the build folder, not the user's home.
+# TIMEOUT 900 as the C++ tests: with the figure tests it takes 220 s alone on a loaded machine,
+# and more beside ctest -j2 (it timed out at 300 s there).
 if(FTFORCE_BUILD_TESTS)
   add_test(NAME python_tests
            COMMAND ${Python3_EXECUTABLE} -m pytest ${PROJECT_SOURCE_DIR}/tests/python -q -p no:cacheprovider
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-  set_tests_properties(python_tests PROPERTIES TIMEOUT 300 ENVIRONMENT
+  set_tests_properties(python_tests PROPERTIES TIMEOUT 900 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;MPLCONFIGDIR=${PROJECT_BINARY_DIR}/python-tests/matplotlib;FTFORCE_CLI=$<TARGET_FILE:ftforce_cli>;FTFORCE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
