@@ -234,7 +234,7 @@ def updated(expected: list[str], actual: list[str], status: int = 0) -> list[str
 # Commands a test must never run, even by mistake (they build or install the project, need root,
 # start services or run benchmarks): a block with one of them must be marked not run.
 UNSAFE = {"make", "cmake", "ctest", "apt-get", "apt", "sudo", "dpkg", "dask", "dask-scheduler", "dask-worker",
-          "valgrind", "callgrind_annotate", "chrt", "taskset", "git", "rm"}
+          "valgrind", "callgrind_annotate", "chrt", "taskset", "git", "rm", "debootstrap", "chroot"}
 _ASSIGNMENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*=\S*$")
 
 
