@@ -3,8 +3,10 @@
 Every name of `ftforce.__all__`, `ftforce.plot.__all__` and `ftforce.distributed.__all__` has a
 heading of its own in docs/python.md (`### \\`ftforce.NAME...\\``) and a stub (python/ftforce/*.pyi);
 every public member of the classes (Chain, Solver, Result, Scenario; Status's values) is named
-in a section about its class (a heading that names the class) and in the class's stub; and no
-stub names what the package does not have. docs/testing.md#reference-tables.
+in a section about its class (a heading that names the class) and in the class's stub; no
+stub names what the package does not have; and every signature a heading shows
+(`ftforce.sweep(scenario, grid=None, ...)`) has the function's parameters, defaults and `*`.
+docs/testing.md#reference-tables.
 """
 from __future__ import annotations
 
@@ -136,5 +138,113 @@ def test_every_member_of_a_class_is_documented_and_stubbed(module_name, class_na
     for member in sorted(stub_classes.get(class_name, set()) - set(_members(cls)) - {"__init__"}):
         if not hasattr(cls, member):
             problems.append(f"the stub of {class_name} names `{member}`, which the class does not have")
+    if problems:
+        pytest.fail("\n".join(problems), pytrace=False)
+
+
+# --- signatures: the headings' parameters against the functions' ----------------------------
+
+def _split_top(text: str) -> list[str]:
+    """Splits at the commas outside brackets and quotes."""
+    parts, depth, quote, current = [], 0, "", ""
+    for c in text:
+        if quote:
+            quote = "" if c == quote else quote
+        elif c in "'\"":
+            quote = c
+        elif c in "([{":
+            depth += 1
+        elif c in ")]}":
+            depth -= 1
+        elif c == "," and depth == 0:
+            parts.append(current.strip())
+            current = ""
+            continue
+        current += c
+    if current.strip():
+        parts.append(current.strip())
+    return parts
+
+
+def _params(text: str) -> list[tuple[str, str | None]]:
+    """(name, default) of a parameter list (`*` as ("*", None)), annotations dropped."""
+    out = []
+    for part in _split_top(text):
+        name, _, default = part.partition("=")
+        name = name.split(":")[0].strip()
+        if name != "self":
+            out.append((name, default.strip() or None))
+    return out
+
+
+def _value(text):
+    try:
+        value = ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text.replace('"', "'")
+    return list(value) if isinstance(value, tuple) else value
+
+
+def _runtime_params(function) -> list[tuple[str, str | None]]:
+    try:
+        import inspect
+        signature = inspect.signature(function)
+        out, star = [], False
+        for p in signature.parameters.values():
+            if p.kind is p.KEYWORD_ONLY and not star:
+                out.append(("*", None))
+                star = True
+            if p.name != "self":
+                out.append((p.name, None if p.default is p.empty else repr(p.default)))
+        return out
+    except (TypeError, ValueError):       # pybind11: the signature is the docstring's first line
+        first = (function.__doc__ or "").strip().split("\n")[0]
+        m = re.match(r"^\w+\((.*)\)( -> .*)?$", first)
+        assert m, f"no signature in the docstring of {function}: {first!r}"
+        return _params(m.group(1))
+
+
+def _documented_calls():
+    for _, text, _, line in _headings():
+        for span in re.findall(r"`([^`]+)`", text):
+            m = re.match(r"^((?:ftforce\.)?[A-Za-z_][\w.]*)\(", span)
+            if not m:
+                continue
+            depth, end = 0, None            # the parenthesis that closes the parameters
+            for i in range(m.end() - 1, len(span)):
+                depth += {"(": 1, ")": -1}.get(span[i], 0)
+                if depth == 0:
+                    end = i
+                    break
+            if end is not None:
+                yield m.group(1), span[m.end():end], line
+
+
+def _resolve(dotted: str):
+    """`ftforce.X`, `Class.method` (a class of ftforce), or a bare name of ftforce.plot's section."""
+    parts = dotted.split(".")
+    if parts[0] == "ftforce":
+        obj, parts = ftforce, parts[1:]
+    else:
+        obj = ftforce if hasattr(ftforce, parts[0]) else ftforce.plot
+    for part in parts:
+        obj = getattr(obj, part)
+    return obj.__init__ if isinstance(obj, type) else obj
+
+
+def test_the_documented_signatures_are_the_functions():
+    problems = []
+    for name, args, line in _documented_calls():
+        try:
+            function = _resolve(name)
+        except AttributeError:
+            problems.append(f"docs/python.md:{line}: `{name}` is not in the package")
+            continue
+        required = object()
+        shown = [(n, required if d is None else _value(d)) for n, d in _params(args)]
+        real = [(n, required if d is None else _value(d)) for n, d in _runtime_params(function)]
+        if shown != real:
+            problems.append(f"docs/python.md:{line}: `{name}({args})`: the function's parameters are "
+                            f"({', '.join(n if d is required else f'{n}={d!r}' for n, d in real)})")
     if problems:
         pytest.fail("\n".join(problems), pytrace=False)
