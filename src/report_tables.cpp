@@ -256,7 +256,10 @@ Document read(const Json& doc) {
     }
     const Json& strategies = member(*summary, "strategies", ".summary");
     if (!strategies.is_object()) bad(".summary.strategies", "expected an object");
-    for (const auto& [name, value] : strategies.items()) {
+    for (const auto& item : strategies.items()) {
+      // Named references, not a structured binding: C++17 lets no lambda capture one (clang).
+      const std::string& name = item.key();
+      const Json& value = item.value();
       StrategyCounts c;
       c.strategy = identifier_of(Json(name), ".summary.strategies");
       const std::string where = ".summary.strategies." + name;
