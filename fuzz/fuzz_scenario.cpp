@@ -3,8 +3,10 @@
 // solve of every fault set by every strategy, analysis::run and the three renderings.
 //
 // A bug is: an exception other than the documented ones escaping (the parser throws only
-// ScenarioError; Solver construction and analysis::run also std::invalid_argument (a status < 0 is
-// reported, not thrown); the renderings nothing), a crash or sanitizer report, a hang, or a
+// ScenarioError; Solver construction and analysis::run also std::invalid_argument, and
+// analysis::run a ScenarioError where the scenario's policies make the state an error
+// (on_unreachable: error, an overflowing state); a status < 0 is reported, not thrown; the
+// renderings nothing), a crash or sanitizer report, a hang, or a
 // broken invariant below (then a one-line "fuzz_scenario: invariant: ..." on stderr and
 // __builtin_trap()).
 //
@@ -281,6 +283,10 @@ void run_report(const ftforce::Scenario& s, bool bounded_magnitudes) {
   try {
     r = analysis::run(s);
   } catch (const std::invalid_argument&) {
+    return;
+  } catch (const ftforce::ScenarioError& e) {
+    // The policies' errors (analysis.hpp): at manipulator.force or at the file's largest number.
+    FUZZ_CHECK(e.key() == "manipulator.force" || e.key() == s.largest.key, e.what());
     return;
   }
   // A status < 0 is reported in the document (its message beside it), never thrown.

@@ -675,7 +675,7 @@ py::object optional_vector(const TaskVector& v) { return v.size() ? py::object(t
 // ---- fault tables and sweeps -------------------------------------------------------------
 
 // `ftforce faults --format json`: the scenario's run, ranked worst first with its summary.
-py::object fault_table(const Scenario& scenario, py::object up_to) {
+py::object fault_table(const Scenario& scenario, py::object up_to, bool strict) {
   Scenario copy = scenario;
   if (!up_to.is_none()) {
     int k = 0;
@@ -694,7 +694,9 @@ py::object fault_table(const Scenario& scenario, py::object up_to) {
   std::string text;
   {
     py::gil_scoped_release release;
-    report::Report result = analysis::run(copy);
+    analysis::Policy policy;
+    policy.strict = strict;
+    report::Report result = analysis::run(copy, policy);  // the scenario's policies, as the CLI's
     analysis::rank_faults(result);
     text = report::to_json(result);
   }
@@ -733,7 +735,8 @@ py::dict sweep_plan(const Scenario& scenario, const std::string& grid, const std
 // (a pending Python signal, checked on this thread every 100 ms) stops the sweep and raises.
 std::string sweep_text(const Scenario& scenario, const std::string& grid, const std::string& samples,
                        const std::string& seed, const std::string& path, py::object path_text, bool per_fault,
-                       std::size_t begin, py::object end_object, int threads, const std::string& format) {
+                       std::size_t begin, py::object end_object, int threads, const std::string& format,
+                       bool strict) {
   if (format != "csv" && format != "json") value_error("format: '" + format + "' is not one of: csv, json");
   const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text), per_fault);
   const std::size_t end = end_object.is_none() ? plan.size() : end_object.cast<std::size_t>();
@@ -743,6 +746,7 @@ std::string sweep_text(const Scenario& scenario, const std::string& grid, const 
   analysis::SweepOptions options;
   options.threads = threads;
   options.stop = &stop;
+  options.policy.strict = strict;
   options.progress = [&](std::size_t, std::size_t) {
     const auto now = std::chrono::steady_clock::now();
     if (now - last < std::chrono::milliseconds(100)) return;
@@ -754,11 +758,17 @@ std::string sweep_text(const Scenario& scenario, const std::string& grid, const 
     }
   };
   std::string text;
+  std::vector<std::string> warnings;
   {
     py::gil_scoped_release release;
-    text = sweep::run_text(plan, begin, end, format == "json" ? sweep::Format::Json : sweep::Format::Csv, options);
+    text = sweep::run_text(plan, begin, end, format == "json" ? sweep::Format::Json : sweep::Format::Csv, options,
+                           &warnings);
   }
   if (interrupted) throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals set
+  // The CLI's warnings (stderr there) as UserWarning; a filter that turns them into errors raises.
+  for (const std::string& warning : warnings) {
+    if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0) throw py::error_already_set();
+  }
   return text;
 }
 
@@ -794,18 +804,26 @@ PYBIND11_MODULE(_core, m) {
   // Status as a Python enum.IntEnum (compares with ints: `result.status < 0`), values as C++.
   {
     py::list members;
-    for (Status st : {Status::Ok, Status::Degraded, Status::IterationLimit, Status::InvalidInput,
-                      Status::InfeasibleBeforeFault, Status::NoState}) {
-      static const char* const kNames[] = {"NoState", "InfeasibleBeforeFault", "InvalidInput", "Ok", "Degraded",
-                                           "IterationLimit"};
-      members.append(py::make_tuple(kNames[static_cast<int>(st) + 3], static_cast<int>(st)));
-    }
+    const std::pair<const char*, Status> kMembers[] = {
+        {"Ok", Status::Ok},
+        {"Degraded", Status::Degraded},
+        {"IterationLimit", Status::IterationLimit},
+        {"OverTorqueLimit", Status::OverTorqueLimit},
+        {"InvalidInput", Status::InvalidInput},
+        {"InfeasibleBeforeFault", Status::InfeasibleBeforeFault},
+        {"NoState", Status::NoState},
+        {"ForceUnreachable", Status::ForceUnreachable},
+    };
+    for (const auto& [name, st] : kMembers) members.append(py::make_tuple(name, static_cast<int>(st)));
     py::object status = py::module_::import("enum").attr("IntEnum")("Status", members, py::arg("module") = "ftforce");
     status.attr("__doc__") =
-        "Outcome of a solve (C++ ftforce::Status), an IntEnum: Ok = 0 (the jump is recovered), Degraded = 1 (a jump "
-        "remains: limits or rank), IterationLimit = 2 (optimal stopped at its cap; feasible), InvalidInput = -1 (sizes, "
+        "Outcome of a solve (C++ ftforce::Status), an IntEnum: Ok = 0 (the jump is recovered and every limit holds), "
+        "Degraded = 1 (a jump remains: limits or rank), IterationLimit = 2 (optimal stopped at its cap; feasible), "
+        "OverTorqueLimit = 3 (robot_first or human_first: a healthy joint's motor torque beyond its limit; the "
+        "numbers stay), InvalidInput = -1 (sizes, "
         "NaN/inf, min > max, a locked joint outside the task, overflow), InfeasibleBeforeFault = -2 (the pre-fault "
-        "human force or motor torque already breaks its limits), NoState = -3. Below 0: no answer.";
+        "human force or motor torque already breaks its limits), NoState = -3, ForceUnreachable = -4 (a sweep's pose "
+        "whose manipulator force the arm cannot make, under on_unreachable: error or strict). Below 0: no answer.";
     m.attr("Status") = status;
     status_type = status;
     status_type.inc_ref();  // kept for the module's life
@@ -1090,10 +1108,11 @@ PYBIND11_MODULE(_core, m) {
       py::arg("text"), py::arg("source"), py::arg("base_dir") = "",
       "Parse scenario text (what a Dask worker gets): `source` names it in messages, a relative URDF path "
       "is resolved against `base_dir`. ScenarioError (a ValueError) names the source, line and key.");
-  m.def("fault_table", &fault_table, py::arg("scenario"), py::arg("up_to") = py::none(),
+  m.def("fault_table", &fault_table, py::arg("scenario"), py::arg("up_to") = py::none(), py::arg("strict") = false,
         "The document of `ftforce faults --format json` as a dict: solve's document with faults[] ranked "
         "worst first and a `summary`. up_to: every set of 1..K locked task joints instead of the scenario's "
-        "fault sets.");
+        "fault sets. The scenario's policies apply as in the CLI (on_unreachable: error, or strict=True as "
+        "--strict, raises ScenarioError for a force the arm cannot make).");
   m.def("_sweep_plan", &sweep_plan, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
         py::arg("path"), py::arg("path_text"), py::arg("per_fault"),
         "Validates a sweep (the CLI's checks and messages, as ValueError) and returns {size, columns, "
@@ -1103,20 +1122,25 @@ PYBIND11_MODULE(_core, m) {
         "simulate`, the JSON of `ftforce simulate --summary --format json`). Use ftforce.simulate.");
   m.def("_sweep_text", &sweep_text, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
         py::arg("path"), py::arg("path_text"), py::arg("per_fault"), py::arg("begin") = 0,
-        py::arg("end") = py::none(), py::arg("threads") = 0, py::arg("format") = "csv",
+        py::arg("end") = py::none(), py::arg("threads") = 0, py::arg("format") = "csv", py::arg("strict") = false,
         "Poses [begin, end) of a sweep as the text `ftforce sweep` writes (header included, global pose "
-        "indices), solved in C++ threads (threads <= 0: the machine's cores) with the GIL released.");
+        "indices), solved in C++ threads (threads <= 0: the machine's cores) with the GIL released. The "
+        "CLI's warnings (poses whose force the arm cannot make) are issued as UserWarning; strict: as --strict.");
   m.def("load_scenario", &load_scenario, py::arg("path"),
         "Read and validate a scenario file (docs/scenario-format.md). ScenarioError (a ValueError) names "
         "the file, line and key; FileNotFoundError for a missing file.");
   m.def(
       "solve_scenario",
-      [](const Scenario& s) {
-        const std::string text = report::to_json(analysis::run(s));
+      [](const Scenario& s, bool strict) {
+        analysis::Policy policy;
+        policy.strict = strict;
+        const std::string text = report::to_json(analysis::run(s, policy));  // the scenario's policies
         return py::module_::import("json").attr("loads")(text);
       },
-      py::arg("scenario"),
+      py::arg("scenario"), py::arg("strict") = false,
       "Run a scenario as `ftforce solve --format json` does and return that JSON document as a dict (1-based "
       "joints, infinite limits as None). The document is complete even where some answers failed: each "
-      "result, and the state before the fault, carries its own status and message, as in the CLI.");
+      "result, and the state before the fault, carries its own status and message, as in the CLI. The "
+      "scenario's policies apply as in the CLI: on_unreachable: error (or strict=True, as --strict) raises "
+      "ScenarioError for a force the arm cannot make, and so does a state whose numbers overflow.");
 }

@@ -19,11 +19,72 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool has_jump(Status status) { return status != Status::InvalidInput && status != Status::NoState; }
 
+bool joints_before(const FaultSet& a, const FaultSet& b) {
+  const std::vector<int> la = a.joints(), lb = b.joints();
+  return std::lexicographical_compare(la.begin(), la.end(), lb.begin(), lb.end());
+}
+
+// One fault set as a ranking reads it: its final jump (infinite: no answer) and its jump at
+// the fault (0: none).
+struct Ranked {
+  std::size_t fault = 0;
+  double final_norm = 0.0;
+  double jump_norm = 0.0;
+};
+
+// What the ranking treats as equal final jumps, in force units (the weighted norms').
+struct TieRule {
+  double tolerance = 0.0;   // max(tie_tolerance, jump_tolerance)
+  double force_norm = 0.0;  // ||W F|| before the fault
+
+  [[nodiscard]] bool tied(const Ranked& a, const Ranked& b) const {
+    if (std::isinf(a.final_norm) || std::isinf(b.final_norm)) return a.final_norm == b.final_norm;
+    return std::abs(a.final_norm - b.final_norm) <=
+           tolerance * (1.0 + force_norm + std::max(a.jump_norm, b.jump_norm));
+  }
+};
+
+TieRule tie_rule(double tie_tolerance, double jump_tolerance, double force_norm) {
+  return {std::max(tie_tolerance, jump_tolerance), std::isfinite(force_norm) ? force_norm : 0.0};
+}
+
+// Worst first: by the final jump, where a run of final jumps each within the tolerance of the
+// run's largest counts as one (rounding must not order them); within a run by the jump at
+// the fault (larger first), then by the joint numbers. The same order for any input order.
+void rank(std::vector<Ranked>& entries, const std::vector<FaultSet>& faults, const TieRule& rule) {
+  const auto after_ties = [&](const Ranked& a, const Ranked& b) {
+    if (a.jump_norm != b.jump_norm) return a.jump_norm > b.jump_norm;
+    return joints_before(faults[a.fault], faults[b.fault]);
+  };
+  std::sort(entries.begin(), entries.end(), [&](const Ranked& a, const Ranked& b) {
+    if (a.final_norm != b.final_norm) return a.final_norm > b.final_norm;
+    return after_ties(a, b);
+  });
+  for (std::size_t start = 0; start < entries.size();) {
+    std::size_t end = start + 1;
+    while (end < entries.size() && rule.tied(entries[start], entries[end])) ++end;
+    std::sort(entries.begin() + static_cast<std::ptrdiff_t>(start), entries.begin() + static_cast<std::ptrdiff_t>(end),
+              after_ties);
+    start = end;
+  }
+}
+
+// ||W v|| computed as Solver::weighted_norm computes it (the sweep's rows use that one).
+double weighted_norm(const TaskVector& v, const std::vector<double>& weights) {
+  TaskVector w = TaskVector::Ones(v.size());
+  bool weighted = false;
+  for (Eigen::Index i = 0; i < v.size() && static_cast<std::size_t>(i) < weights.size(); ++i) {
+    w[i] = weights[static_cast<std::size_t>(i)];
+    weighted = weighted || w[i] != 1.0;
+  }
+  return weighted ? v.cwiseProduct(w).norm() : v.norm();
+}
+
 // The one set of summary rules, over any table of fault sets x strategies.
 // jump(f, &norm) -> whether fault f has a jump at the fault; result(f, s, &norm) -> status.
 template <class Jump, class Answer>
 report::FaultSummary summary_of(const std::vector<FaultSet>& faults, const std::vector<Strategy>& strategies,
-                                Jump jump, Answer answer) {
+                                const TieRule& rule, Jump jump, Answer answer) {
   report::FaultSummary out;
   out.fault_sets = static_cast<int>(faults.size());
   for (Strategy k : strategies) {
@@ -31,31 +92,48 @@ report::FaultSummary summary_of(const std::vector<FaultSet>& faults, const std::
     entry.strategy = k;
     out.strategies.push_back(entry);
   }
+  std::vector<double> jumps(faults.size(), 0.0);
   for (std::size_t f = 0; f < faults.size(); ++f) {
     double norm = 0.0;
-    if (jump(f, norm) && (!out.has_worst_jump || norm > out.worst_jump_at_fault)) {
+    if (!jump(f, norm)) continue;
+    jumps[f] = norm;
+    // The largest; among equal ones the first by joint numbers (whatever the order of faults).
+    if (!out.has_worst_jump || norm > out.worst_jump_at_fault ||
+        (norm == out.worst_jump_at_fault && joints_before(faults[f], out.worst_jump_locked))) {
       out.has_worst_jump = true;
       out.worst_jump_at_fault = norm;
       out.worst_jump_locked = faults[f];
     }
-    for (std::size_t s = 0; s < strategies.size(); ++s) {
-      report::StrategySummary& k = out.strategies[s];
+  }
+  std::vector<Ranked> answered;
+  for (std::size_t s = 0; s < strategies.size(); ++s) {
+    report::StrategySummary& k = out.strategies[s];
+    answered.clear();
+    for (std::size_t f = 0; f < faults.size(); ++f) {
       double final_norm = 0.0;
       const Status status = answer(f, s, final_norm);
       if (status == Status::Ok) ++k.recoverable;
-      if (status > Status::Ok) ++k.degraded;
+      if (status == Status::OverTorqueLimit) ++k.over_torque_limit;
+      if (status > Status::Ok && status != Status::OverTorqueLimit) ++k.degraded;
       if (status < Status::Ok) {
         ++k.failed;
         continue;
       }
-      if (!k.has_worst || final_norm > k.worst_final_jump) {
-        k.has_worst = true;
-        k.worst_final_jump = final_norm;
-        k.worst = faults[f];
-      }
+      answered.push_back({f, final_norm, jumps[f]});
     }
+    if (answered.empty()) continue;
+    // The worst is the ranking's first, so that it does not depend on rounding or on the order.
+    rank(answered, faults, rule);
+    k.has_worst = true;
+    k.worst_final_jump = answered.front().final_norm;
+    k.worst = faults[answered.front().fault];
   }
   return out;
+}
+
+TieRule tie_rule_of(const report::Report& report) {
+  return tie_rule(report.tie_tolerance, report.jump_tolerance,
+                  report.status >= Status::Ok ? weighted_norm(report.task_force, report.task.weights) : 0.0);
 }
 
 }  // namespace
@@ -91,13 +169,39 @@ report::Report run(Solver& solver, const Cooperation& state, const std::vector<F
   return report;
 }
 
-report::Report run(const Scenario& scenario) {
+namespace {
+
+// The scenario's policies on a run at its pose: the errors of the input, then the warnings.
+report::Report with_policies(const Scenario& scenario, const Policy& policy, const std::vector<FaultSet>& faults,
+                             const std::vector<Strategy>& strategies) {
   Solver solver(scenario.chain, scenario.task, scenario.options);
-  report::Report report = run(solver, scenario.state, scenario.faults, scenario.strategies, scenario.robot.name);
+  report::Report report = run(solver, scenario.state, faults, strategies, scenario.robot.name);
   report.source = scenario.source;
+  if (report.status == Status::InvalidInput && !scenario.largest.key.empty()) {
+    throw ScenarioError(scenario.source, scenario.largest.line, scenario.largest.key,
+                        scenario.largest.text +
+                            " is so large that the forces or torques computed from it overflow a double (it is "
+                            "the largest number in the file; scale the problem down)");
+  }
+  if ((policy.strict || scenario.unreachable_is_error) && report.force_unreachable) {
+    const std::string problem = report::unreachable_force_problem(report);
+    throw ScenarioError(scenario.source, scenario.manipulator_force_line, "manipulator.force",
+                        problem.substr(problem.find(": ") + 2) +
+                            (policy.strict ? " (--strict)" : " (on_unreachable: error)"));
+  }
   report.warnings = scenario.warnings;
   report::add_diagnostic_warnings(report);
   return report;
+}
+
+}  // namespace
+
+report::Report before_fault(const Scenario& scenario, const Policy& policy) {
+  return with_policies(scenario, policy, {}, {});
+}
+
+report::Report run(const Scenario& scenario, const Policy& policy) {
+  return with_policies(scenario, policy, scenario.faults, scenario.strategies);
 }
 
 bool any_failed(const report::Report& report) {
@@ -119,7 +223,7 @@ report::FaultSummary summarise(const report::Report& report) {
   }
   const bool state_ok = report.status >= Status::Ok;
   return summary_of(
-      faults, strategies,
+      faults, strategies, tie_rule_of(report),
       [&](std::size_t f, double& norm) {
         const report::FaultReport& fr = report.faults[f];
         if (!state_ok || fr.results.empty() || !has_jump(fr.results.front().status)) return false;
@@ -138,7 +242,7 @@ report::FaultSummary summarise(const PoseOutcome& pose, const std::vector<FaultS
   const std::size_t ns = strategies.size();
   const bool state_ok = pose.status >= Status::Ok;
   return summary_of(
-      faults, strategies,
+      faults, strategies, tie_rule(pose.tie_tolerance, pose.jump_tolerance, state_ok ? pose.task_force_norm : 0.0),
       [&](std::size_t f, double& norm) {
         if (!state_ok || !has_jump(pose.statuses[f * ns])) return false;
         norm = pose.jump_at_fault_norm[f];
@@ -159,23 +263,25 @@ void rank_faults(report::Report& report) {
     }
   }
   const bool state_ok = report.status >= Status::Ok;
-  const auto final_norm = [&](const report::FaultReport& f) {
-    if (!state_ok || key >= f.results.size() || f.results[key].status < Status::Ok) return kInf;  // no answer: worst
-    return f.results[key].final_jump_norm;
-  };
-  const auto jump_norm = [&](const report::FaultReport& f) {
-    if (!state_ok || f.results.empty() || !has_jump(f.results.front().status)) return 0.0;
-    return f.results.front().jump_at_fault_norm;
-  };
-  std::stable_sort(report.faults.begin(), report.faults.end(),
-                   [&](const report::FaultReport& a, const report::FaultReport& b) {
-                     const double fa = final_norm(a), fb = final_norm(b);
-                     if (fa != fb) return fa > fb;
-                     const double ja = jump_norm(a), jb = jump_norm(b);
-                     if (ja != jb) return ja > jb;
-                     const std::vector<int> la = a.faults.joints(), lb = b.faults.joints();
-                     return std::lexicographical_compare(la.begin(), la.end(), lb.begin(), lb.end());
-                   });
+  std::vector<FaultSet> faults;
+  std::vector<Ranked> entries;
+  for (std::size_t i = 0; i < report.faults.size(); ++i) {
+    const report::FaultReport& f = report.faults[i];
+    faults.push_back(f.faults);
+    Ranked entry{i, kInf, 0.0};  // no answer: worst
+    if (state_ok && key < f.results.size() && f.results[key].status >= Status::Ok) {
+      entry.final_norm = f.results[key].final_jump_norm;
+    }
+    if (state_ok && !f.results.empty() && has_jump(f.results.front().status)) {
+      entry.jump_norm = f.results.front().jump_at_fault_norm;
+    }
+    entries.push_back(entry);
+  }
+  rank(entries, faults, tie_rule_of(report));
+  std::vector<report::FaultReport> ranked;
+  ranked.reserve(entries.size());
+  for (const Ranked& entry : entries) ranked.push_back(std::move(report.faults[entry.fault]));
+  report.faults = std::move(ranked);
   report.summary = summarise(report);
 }
 
@@ -273,7 +379,7 @@ JointVector sample_pose(const std::vector<double>& lo, const std::vector<double>
 namespace {
 
 void solve_pose(Solver& solver, Cooperation& state, const std::vector<FaultSet>& faults,
-                const std::vector<Strategy>& strategies, Result& result, PoseOutcome& out) {
+                const std::vector<Strategy>& strategies, bool unreachable_is_error, Result& result, PoseOutcome& out) {
   const std::size_t ns = strategies.size();
   // Each pose from a cold start: its numbers then do not depend on which poses this
   // thread solved before it, so the output is the same bytes for every thread count and
@@ -281,8 +387,20 @@ void solve_pose(Solver& solver, Cooperation& state, const std::vector<FaultSet>&
   solver.forget_warm_starts();
   out.status = solver.set_state(state);
   out.rank = out.status >= Status::Ok ? solver.rank() : 0;
+  out.task_force_norm = out.status >= Status::Ok ? solver.weighted_norm(solver.task_force()) : 0.0;
+  out.jump_tolerance = solver.options().jump_tolerance;
+  out.tie_tolerance = solver.options().tie_tolerance;
   out.jump_at_fault_norm.assign(faults.size(), 0.0);
   out.final_jump_norm.assign(faults.size() * ns, 0.0);
+  out.force_unreachable = false;
+  if (out.status >= Status::Ok) {
+    out.force_unreachable = report::force_unreachable(state.manipulator_force, solver.manipulator_force());
+    if (out.force_unreachable && unreachable_is_error) {
+      out.status = Status::ForceUnreachable;
+      out.rank = 0;
+      out.task_force_norm = 0.0;
+    }
+  }
   out.statuses.assign(faults.size() * ns, out.status);
   if (out.status < Status::Ok) return;
   for (std::size_t f = 0; f < faults.size(); ++f) {
@@ -304,6 +422,7 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
         "manipulator.torque: a sweep needs manipulator.force (the torques are J_task^T F at each pose)");
   }
   const std::size_t total = poses.count;
+  const bool unreachable_is_error = options.policy.strict || scenario.unreachable_is_error;
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::max(1, threads);
   if (static_cast<std::size_t>(threads) > std::max<std::size_t>(total, 1)) threads = static_cast<int>(std::max<std::size_t>(total, 1));
@@ -324,7 +443,7 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
       state.q = q;
       if (poses.fill_state) poses.fill_state(done, state);
       out.index = done;
-      solve_pose(solvers[0], state, faults, scenario.strategies, result, out);
+      solve_pose(solvers[0], state, faults, scenario.strategies, unreachable_is_error, result, out);
       sink(out);
       if (options.progress) options.progress(done + 1, total);
     }
@@ -374,7 +493,7 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
       state.q = q;
       if (poses.fill_state) poses.fill_state(index, state);
       out.index = index;
-      solve_pose(solver, state, faults, scenario.strategies, result, out);
+      solve_pose(solver, state, faults, scenario.strategies, unreachable_is_error, result, out);
       bool wake = false;
       {
         std::lock_guard lock(mutex);

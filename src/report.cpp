@@ -128,6 +128,7 @@ Json summary_json(const FaultSummary& s) {
     Json entry;
     entry["recoverable"] = k.recoverable;
     entry["degraded"] = k.degraded;
+    entry["over_torque_limit"] = k.over_torque_limit;
     entry["failed"] = k.failed;
     entry["worst"] = k.has_worst ? Json{{"locked", locked_json(k.worst)},
                                         {"final_jump_norm", finite_or_null(k.worst_final_jump)}}
@@ -163,6 +164,7 @@ Json report_json(const Report& r) {
   out["task_force_residual"] = numbers(r.task_force_residual);
   out["prefer"] = to_string(r.prefer);
   out["weights"] = weights_json(r);
+  out["tolerances"] = {{"jump", r.jump_tolerance}, {"tie", r.tie_tolerance}, {"bound", kBoundTolerance}};
   out["status"] = status_name(r.status);
   if (r.status < Status::Ok) {
     // The state before the fault has no answer: its numbers are null, and why is said.
@@ -354,6 +356,8 @@ Report make_report(const Solver& solver, const Cooperation& state, std::string r
   r.torque_max = solver.torque_max();
   r.motor_torque_bounded = solver.motor_torque_bounded();
   r.prefer = solver.options().prefer;
+  r.jump_tolerance = solver.options().jump_tolerance;
+  r.tie_tolerance = solver.options().tie_tolerance;
   if (solver.has_state()) {
     r.task_force = solver.task_force();
     r.manipulator_force = solver.manipulator_force();
@@ -366,10 +370,14 @@ Report make_report(const Solver& solver, const Cooperation& state, std::string r
     r.task_force_residual.setZero(static_cast<Eigen::Index>(r.task.components.size()));
     if (state.manipulator_force.size() == r.task_force_residual.size()) {
       r.task_force_residual = state.manipulator_force - r.manipulator_force;
-      r.force_unreachable = r.task_force_residual.norm() > kResidualTolerance * state.manipulator_force.norm();
+      r.force_unreachable = force_unreachable(state.manipulator_force, r.manipulator_force);
     }
   }
   return r;
+}
+
+bool force_unreachable(const TaskVector& given, const TaskVector& made) {
+  return given.size() == made.size() && (given - made).norm() > kResidualTolerance * given.norm();
 }
 
 std::string unreachable_force_problem(const Report& r) {
@@ -451,6 +459,10 @@ std::string explain(const Solver& solver, const Cooperation& state, Status statu
              "forces or torques overflow, min > max, or a locked joint outside the task's joints)" + where;
     case Status::NoState:
       return std::string(to_string(status)) + ": solve() ran before a successful set_state()" + where;
+    case Status::ForceUnreachable:
+      return std::string(to_string(status)) +
+             ": the arm cannot make manipulator.force at this pose, and the policy (on_unreachable: error, or "
+             "strict) makes that no answer" + where;
     default:
       return std::string(to_string(status)) + where;
   }
@@ -643,7 +655,8 @@ std::string to_ranking_table(const Report& r) {
     out << "\n";
     for (const StrategySummary& k : s.strategies) {
       out << "  " << std::left << std::setw(12) << to_string(k.strategy) << std::right << k.recoverable
-          << " recoverable, " << k.degraded << " degraded, " << k.failed << " failed";
+          << " recoverable, " << k.degraded << " degraded, " << k.over_torque_limit << " over the torque limit, "
+          << k.failed << " failed";
       if (k.has_worst) out << "; worst " << fixed(k.worst_final_jump) << " (" << locked_text(k.worst) << ")";
       out << "\n";
     }

@@ -268,7 +268,7 @@ bool no_nan(const auto& v) noexcept {
 // Tolerance for "inside a limit": relative to the size of the limit, so that values
 // computed to rounding accuracy are not flagged.
 double bound_tolerance(double bound) noexcept {
-  return 1e-9 * (1.0 + (std::isfinite(bound) ? std::abs(bound) : 0.0));
+  return kBoundTolerance * (1.0 + (std::isfinite(bound) ? std::abs(bound) : 0.0));
 }
 
 // Pseudo-inverse from a thin SVD A = U S V^T: A^+ = V S^+ U^T, singular values at or
@@ -317,9 +317,11 @@ const char* to_string(Status status) noexcept {
     case Status::Ok: return "ok";
     case Status::Degraded: return "degraded";
     case Status::IterationLimit: return "iteration_limit";
+    case Status::OverTorqueLimit: return "over_torque_limit";
     case Status::InvalidInput: return "invalid_input";
     case Status::InfeasibleBeforeFault: return "infeasible_before_fault";
     case Status::NoState: return "no_state";
+    case Status::ForceUnreachable: return "force_unreachable";
   }
   return "?";
 }
@@ -700,6 +702,9 @@ void Solver::paper_strategy(Strategy strategy, Result& out) noexcept {
   out.torque_change.setZero(nt_);
   for (int k = 0; k < h_; ++k) out.torque_change[healthy_[static_cast<std::size_t>(k)]] = u[k];
   finish(out);
+  // These strategies ignore the torque limits: an answer a healthy motor cannot give is not
+  // ok, whatever its jump (a locked joint's torque is the brake's, not a motor's).
+  if (out.status >= Status::Ok && (out.torque_violation & ~out.locked) != 0) out.status = Status::OverTorqueLimit;
 }
 
 // Eq. (32) under the limits: x = [U (h healthy joints); dh (m)], minimise

@@ -215,6 +215,7 @@ Plan::Plan(const Scenario& scenario, const PoseSpec& spec, bool per_fault)
       add(name + "_worst_final_jump", false);
       add(name + "_worst_locked", true);
       add(name + "_recoverable", false);
+      add(name + "_over_torque_limit", false);
       add(name + "_failed", false);
     }
   }
@@ -318,7 +319,25 @@ std::string RowWriter::end() const {
   return rows_ ? "\n]}\n" : "]}\n";
 }
 
+std::vector<std::string> RowWriter::warnings() const {
+  if (unreachable_ == 0) return {};
+  const std::string count = std::to_string(unreachable_) + " of " + std::to_string(poses_) + " poses";
+  const std::string first = "(the first: pose " + std::to_string(first_unreachable_) + ")";
+  if (unreachable_is_error_) {
+    return {"manipulator.force: the arm cannot make this force at " + count + " " + first +
+            "; their rows have the status force_unreachable and no answers (on_unreachable: error)"};
+  }
+  return {"manipulator.force: the arm cannot make this force at " + count + " " + first +
+          "; their answers are for the part it makes (on_unreachable: error gives them the status "
+          "force_unreachable)"};
+}
+
 void RowWriter::append(const analysis::PoseOutcome& p, std::size_t index, std::string& out) {
+  ++poses_;
+  if (p.force_unreachable) {
+    if (unreachable_++ == 0) first_unreachable_ = index;
+    unreachable_is_error_ = p.status == Status::ForceUnreachable;
+  }
   const Scenario& scenario = plan_.scenario();
   const std::vector<FaultSet>& faults = scenario.faults;
   const std::vector<Strategy>& strategies = scenario.strategies;
@@ -386,18 +405,20 @@ void RowWriter::append(const analysis::PoseOutcome& p, std::size_t index, std::s
       cells.empty();
     }
     cells.whole(k.recoverable);
+    cells.whole(k.over_torque_limit);
     cells.whole(k.failed);
   }
   close();
 }
 
 std::string run_text(const Plan& plan, std::size_t begin, std::size_t end, Format format,
-                     const analysis::SweepOptions& options) {
+                     const analysis::SweepOptions& options, std::vector<std::string>* warnings) {
   RowWriter writer(plan, format);
   std::string text = writer.begin();
   (void)plan.run(begin, end, [&](const analysis::PoseOutcome& p, std::size_t index) { writer.append(p, index, text); },
                  options);
   text += writer.end();
+  if (warnings != nullptr) *warnings = writer.warnings();
   return text;
 }
 

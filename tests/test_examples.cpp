@@ -434,7 +434,6 @@ void expect_paper_strategy(const json& s, const Example& e, const Reference& r, 
   expect_numbers(s["human_change"], o.human - e.human_force, rel, "human_change");
   expect_numbers(s["final_jump"], o.final_jump, rel, "final_jump");
   EXPECT_NEAR(s["final_jump_norm"].get<double>(), o.final_jump.norm(), rel * (1.0 + o.final_jump.norm()));
-  EXPECT_EQ(s["status"], status_of(o.final_jump, r, f));
   std::vector<bool> saturated;
   for (Eigen::Index i = 0; i < o.wanted.size(); ++i) saturated.push_back(outside(o.wanted[i], e.human_min[i], e.human_max[i]));
   EXPECT_EQ(flags(s["human_saturated"]), saturated);
@@ -443,6 +442,10 @@ void expect_paper_strategy(const json& s, const Example& e, const Reference& r, 
     violation.push_back(outside(e.gravity[k] + torque[k], e.torque_min[k], e.torque_max[k]));
   }
   EXPECT_EQ(flags(s["torque_violation"]), violation);
+  // A healthy motor beyond its limit: over_torque_limit, whatever the jump (never ok).
+  bool over = false;
+  for (std::size_t k = 0; k < violation.size(); ++k) over = over || (violation[k] && !f.locked[k]);
+  EXPECT_EQ(s["status"], over ? std::string("over_torque_limit") : status_of(o.final_jump, r, f));
   EXPECT_FALSE(s.contains("active"));
 }
 
@@ -581,10 +584,12 @@ TEST(Examples, Ur5eUrdfPushMatchesTheIndependentComputation) {
   ASSERT_TRUE(j.contains("faults"));
   EXPECT_EQ(j["robot"], "ur5e_robot");
   EXPECT_EQ(j["joint_names"][2], "elbow_joint");
-  // What the example's header says: robot_first recovers alone but breaks wrist 1's limit,
-  // human_first saturates the human in fy and fz, optimal recovers within every limit.
+  // What the example's header says: robot_first recovers the jump alone but breaks wrist 1's
+  // limit (so its status is over_torque_limit, not ok), human_first saturates the human in fy
+  // and fz, optimal recovers within every limit.
   const json& s = j["faults"][0]["strategies"];
-  EXPECT_EQ(s["robot_first"]["status"], "ok");
+  EXPECT_LT(s["robot_first"]["final_jump_norm"].get<double>(), 1e-9);
+  EXPECT_EQ(s["robot_first"]["status"], "over_torque_limit");
   EXPECT_EQ(flags(s["robot_first"]["torque_violation"]), (std::vector<bool>{false, false, false, true, false, false}));
   EXPECT_EQ(flags(s["human_first"]["human_saturated"]), (std::vector<bool>{false, true, true}));
   EXPECT_EQ(s["optimal"]["status"], "ok");
@@ -710,6 +715,7 @@ TEST(Examples, Ur5eWristLimitsBindAndTheMinimalJumpGrows) {
     EXPECT_LT(final_norm(j, 0, s), 1e-9) << s;
     const std::vector<bool> violation = flags(j["faults"][0]["strategies"][s]["torque_violation"]);
     EXPECT_TRUE(violation[3] && violation[4]) << s;
+    EXPECT_EQ(j["faults"][0]["strategies"][s]["status"], "over_torque_limit") << s;  // recovered, but not within the limits
   }
   fs::remove_all(dir);
 }

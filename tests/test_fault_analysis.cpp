@@ -25,6 +25,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -261,25 +262,59 @@ void expect_summary_matches(const Json& doc) {
   }
   EXPECT_EQ(summary["worst_jump_at_fault"]["norm"].get<double>(), worst_jump);
   EXPECT_EQ(summary["worst_jump_at_fault"]["locked"], worst_jump_locked);
+  // The ranking's tolerance between two fault sets (docs/analysis.md), in weighted norms.
+  double force_norm = 0.0;
+  for (std::size_t i = 0; doc["task_force"].is_array() && i < doc["task_force"].size(); ++i) {
+    const double x = doc["weights"][i].get<double>() * doc["task_force"][i].get<double>();
+    force_norm += x * x;
+  }
+  force_norm = std::sqrt(force_norm);
+  const double t = std::max(doc["tolerances"]["tie"].get<double>(), doc["tolerances"]["jump"].get<double>());
+  const auto jump_of = [](const Json& f) { return f["jump_at_fault_norm"].is_number() ? f["jump_at_fault_norm"].get<double>() : 0.0; };
   for (const auto& [name, entry] : summary["strategies"].items()) {
-    int ok = 0, degraded = 0, failed = 0;
+    int ok = 0, degraded = 0, over = 0, failed = 0;
     double worst = -1;
+    const Json* largest = nullptr;
     for (const Json& f : faults) {
       const Json& r = f["strategies"][name];
       const std::string status = r["status"];
       if (status == "ok") ++ok;
       if (status == "degraded" || status == "iteration_limit") ++degraded;
+      if (status == "over_torque_limit") ++over;
       if (!r.contains("final_jump_norm")) {
         ++failed;
         continue;
       }
-      worst = std::max(worst, r["final_jump_norm"].get<double>());
+      if (r["final_jump_norm"].get<double>() > worst) {
+        worst = r["final_jump_norm"].get<double>();
+        largest = &f;
+      }
     }
     EXPECT_EQ(entry["recoverable"], ok) << name;
     EXPECT_EQ(entry["degraded"], degraded) << name;
+    EXPECT_EQ(entry["over_torque_limit"], over) << name;
     EXPECT_EQ(entry["failed"], failed) << name;
+    EXPECT_EQ(ok + degraded + over + failed, static_cast<int>(faults.size())) << name;
     if (worst >= 0) {
-      EXPECT_EQ(entry["worst"]["final_jump_norm"].get<double>(), worst) << name;
+      // The largest final jump, or one tied with it within the tolerance that has a larger
+      // jump at the fault (the ranking's tie rule, not the rounding, picks among them).
+      const Json* chosen = nullptr;
+      for (const Json& f : faults) {
+        if (f["locked"] == entry["worst"]["locked"]) chosen = &f;
+      }
+      ASSERT_NE(chosen, nullptr) << name;
+      const double value = entry["worst"]["final_jump_norm"];
+      EXPECT_EQ(value, (*chosen)["strategies"][name]["final_jump_norm"].get<double>()) << name;
+      const auto tied = [&](const Json& f) {
+        return worst - f["strategies"][name]["final_jump_norm"].get<double>() <=
+               t * (1.0 + force_norm + std::max(jump_of(f), jump_of(*largest)));
+      };
+      EXPECT_TRUE(tied(*chosen)) << name << ": worst " << value << ", largest " << worst;
+      for (const Json& f : faults) {
+        if (f["strategies"][name].contains("final_jump_norm") && tied(f)) {
+          EXPECT_GE(jump_of(*chosen), jump_of(f)) << name << ": " << f["locked"] << " ties with the worst";
+        }
+      }
     }
   }
 }
@@ -458,6 +493,8 @@ TEST(Sweep, EveryPoseEqualsTheFaultTableRunThere) {
           EXPECT_EQ(a.worst_jump_locked, b.worst_jump_locked);
           for (std::size_t k = 0; k < ns; ++k) {
             EXPECT_EQ(a.strategies[k].recoverable, b.strategies[k].recoverable);
+            EXPECT_EQ(a.strategies[k].degraded, b.strategies[k].degraded);
+            EXPECT_EQ(a.strategies[k].over_torque_limit, b.strategies[k].over_torque_limit);
             EXPECT_EQ(a.strategies[k].failed, b.strategies[k].failed);
             EXPECT_EQ(a.strategies[k].worst_final_jump, b.strategies[k].worst_final_jump);
             EXPECT_EQ(a.strategies[k].worst, b.strategies[k].worst);
@@ -646,7 +683,8 @@ TEST(SweepCli, OutputIsByteIdenticalForEveryThreadCount) {
   std::string header, row;
   std::getline(lines, header);
   EXPECT_EQ(header.rfind("pose,q1,q2,q3,q4,q5,q6,rank,status,fault_sets,worst_jump_at_fault,worst_jump_at_fault_locked,"
-                         "robot_first_worst_final_jump,robot_first_worst_locked,robot_first_recoverable,robot_first_failed",
+                         "robot_first_worst_final_jump,robot_first_worst_locked,robot_first_recoverable,"
+                         "robot_first_over_torque_limit,robot_first_failed",
                          0),
             0u)
       << header;

@@ -122,6 +122,7 @@ TEST(SweepRows, SummaryRowsEqualTheFaultTableAtEachPose) {
       EXPECT_EQ(row[column(name + "_worst_final_jump")], report::exact_number(k.worst_final_jump)) << name;
       EXPECT_EQ(row[column(name + "_worst_locked")], report::locked_label(k.worst)) << name;
       EXPECT_EQ(row[column(name + "_recoverable")], std::to_string(k.recoverable)) << name;
+      EXPECT_EQ(row[column(name + "_over_torque_limit")], std::to_string(k.over_torque_limit)) << name;
       EXPECT_EQ(row[column(name + "_failed")], std::to_string(k.failed)) << name;
     }
   }

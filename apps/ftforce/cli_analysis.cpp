@@ -11,19 +11,9 @@
 namespace ftforce::cli {
 
 report::Report run_scenario(const Scenario& scenario, bool strict) {
-  report::Report result = analysis::run(scenario);
-  if (result.status == Status::InvalidInput && !scenario.largest.key.empty()) {
-    throw ScenarioError(scenario.source, scenario.largest.line, scenario.largest.key,
-                        scenario.largest.text +
-                            " is so large that the forces or torques computed from it overflow a double (it is "
-                            "the largest number in the file; scale the problem down)");
-  }
-  if ((strict || scenario.unreachable_is_error) && result.force_unreachable) {
-    const std::string problem = report::unreachable_force_problem(result);
-    throw ScenarioError(scenario.source, scenario.manipulator_force_line, "manipulator.force",
-                        problem.substr(problem.find(": ") + 2) + (strict ? " (--strict)" : " (on_unreachable: error)"));
-  }
-  return result;
+  analysis::Policy policy;
+  policy.strict = strict;
+  return analysis::run(scenario, policy);  // the library applies the scenario's policies
 }
 
 int report_failures(const report::Report& report) {

@@ -10,10 +10,11 @@
 
 namespace ftforce::cli {
 
-/// The scenario's run at its pose (analysis::run), refusing what is an error of the input:
-/// a state whose finite numbers overflow (ScenarioError naming the largest number of the
-/// file, its key and line) and, with `strict` or the file's `on_unreachable: error`, a
-/// manipulator.force the arm cannot make (ScenarioError at manipulator.force).
+/// The scenario's run at its pose (analysis::run with `--strict` as its policy), which refuses
+/// what is an error of the input: a state whose finite numbers overflow (ScenarioError naming
+/// the largest number of the file, its key and line) and, with `strict` or the file's
+/// `on_unreachable: error`, a manipulator.force the arm cannot make (ScenarioError at
+/// manipulator.force).
 [[nodiscard]] report::Report run_scenario(const Scenario& scenario, bool strict);
 
 /// kExitOk, or kExitFailed (with one line on stderr per failed answer, at most a few) when

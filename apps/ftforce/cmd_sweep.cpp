@@ -1,6 +1,6 @@
 // apps/ftforce/cmd_sweep.cpp — `ftforce sweep SCENARIO.yaml (--grid J:FROM:TO:COUNT[,...] |
 // --samples N [--seed S] | --path FILE.csv) [--per-fault] [--format csv|json] [--output PATH]
-// [--threads T] [--progress]`: the scenario's fault table at many poses (docs/analysis.md).
+// [--threads T] [--progress] [--strict]`: the scenario's fault table at many poses (docs/analysis.md).
 //
 // A thin layer over ftforce/sweep.hpp (what the options mean, the columns, the rows' text;
 // shared with the Python package) and analysis::sweep (the solving): it writes the rows as
@@ -40,6 +40,7 @@ struct SweepCliOptions {
   std::string output;
   int threads = 0;
   bool progress = false;
+  bool strict = false;
 };
 
 std::atomic<bool> g_interrupted{false};
@@ -127,6 +128,7 @@ int run_sweep(const SweepCliOptions& o) {
   analysis::SweepOptions options;
   options.threads = o.threads;
   options.stop = &g_interrupted;
+  options.policy.strict = o.strict;
   options.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
   const std::size_t done = plan.run(0, plan.size(), sink, options);
   progress.finish();
@@ -137,6 +139,7 @@ int run_sweep(const SweepCliOptions& o) {
     return kExitInterrupt;
   }
   output.write(writer.end());
+  for (const std::string& warning : writer.warnings()) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
   output.commit();
   return kExitOk;
 }
@@ -161,6 +164,9 @@ void register_sweep(CLI::App& app, CommandRunner& run) {
       ->check(CLI::PositiveNumber)
       ->type_name("T");
   sub->add_flag("--progress", options->progress, "Show the progress bar even when stderr is not a terminal");
+  sub->add_flag("--strict", options->strict,
+                "A pose where the arm cannot make manipulator.force has no answer (status force_unreachable), as "
+                "on_unreachable: error in the file");
   run.add(sub, [options] { return run_sweep(*options); });
 }
 

@@ -6,7 +6,7 @@
 # Shows: several joints locked at once (each fault set is a list of joints), and limits
 # that bind. With 2 and 4 locked, only the roll joints 1, 3, 5 and the wrist are left:
 # robot_first and human_first recover the force but ask up to 456 N m of joint 3 (limit
-# 176) and 207 N m of joint 5 (limit 110): torque violations. optimal stays within the
+# 176) and 207 N m of joint 5 (limit 110): status over_torque_limit. optimal stays within the
 # limits, with the human at its limit, and leaves a jump of about 13 N. With 3 and 5
 # locked the arm recovers the force within its limits.
 # Run: ftforce solve examples/scenarios/iiwa14_two_locked.yaml

@@ -5,7 +5,8 @@
 # the URDF's link masses are not the DH masses UR publishes, so G(q) differs from the
 # built-in `ur5e`), joints named by their URDF names, and the motor torque limits
 # (150 N m shoulder and elbow, 28 N m wrists, on G + tau + U): robot_first recovers the
-# force alone but asks ~40 N m of wrist 1 (a torque violation); human_first saturates the
+# force alone but asks ~40 N m of wrist 1 (a torque violation, so its status is
+# over_torque_limit, not ok); human_first saturates the
 # human in fy and fz; optimal recovers the force within every limit by using a little of
 # the human's reserve, with wrists 1 and 2 at their 28 N m limits.
 # `ur-noetic_ur5e.urdf` is a bundled file name (not a path): ftforce finds it in robots/

@@ -4,8 +4,8 @@
 # its limit (gravity on: UR's link masses).
 # Without torque limits (add `torque_limit: none` under `manipulator`) every strategy
 # recovers the force exactly: the remaining joints can, but only with wrist torques of
-# about 100 N m. robot_first and human_first do so here too and report the torque
-# violations. optimal obeys the limits: wrists 1 and 2 end at -28 and +28 N m, the human
+# about 100 N m. robot_first and human_first do so here too, beyond the wrist limits: their
+# status is over_torque_limit (torque_violation names the wrists). optimal obeys the limits: wrists 1 and 2 end at -28 and +28 N m, the human
 # at its +-10 N limit in every component, and a final jump of about 23 N remains. This is
 # the smallest jump the limits allow, and it is larger than the unconstrained optimum (zero).
 # Run: ftforce solve examples/scenarios/ur5e_wrist_limits.yaml

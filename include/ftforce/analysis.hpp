@@ -24,22 +24,46 @@ namespace ftforce::analysis {
 [[nodiscard]] report::Report run(Solver& solver, const Cooperation& state, const std::vector<FaultSet>& faults,
                                  const std::vector<Strategy>& strategies, std::string robot);
 
-/// A scenario's run at its pose: its fault sets by its strategies (`ftforce solve`). Throws
-/// std::invalid_argument when the Solver rejects the task or options; never for a status.
-[[nodiscard]] report::Report run(const Scenario& scenario);
+/// What a front end adds to the policies a scenario file sets (which the functions below
+/// always apply, so that the CLI, Python and the simulation behave alike).
+struct Policy {
+  /// A manipulator.force the arm cannot make is an error (`--strict`, Python's strict=True),
+  /// as the file's `on_unreachable: error`.
+  bool strict = false;
+};
+
+/// The state before the fault under the scenario's policies: the Report of run() with no
+/// fault set, carrying the scenario's warnings and the numbers' (report::add_diagnostic_warnings:
+/// a force the arm cannot make, a condition number above 1e6). Throws ScenarioError where the
+/// input is an error: a state whose finite numbers overflow (at the file's largest number,
+/// Scenario::largest), and, with `on_unreachable: error` or policy.strict, a manipulator.force
+/// the arm cannot make (at manipulator.force). For front ends that run the state their own
+/// way (`ftforce simulate`); std::invalid_argument when the Solver rejects the task or options.
+[[nodiscard]] report::Report before_fault(const Scenario& scenario, const Policy& policy = {});
+
+/// A scenario's run at its pose: its fault sets by its strategies (`ftforce solve`), under its
+/// policies: before_fault's errors and warnings. Throws std::invalid_argument when the Solver
+/// rejects the task or options; never for a status.
+[[nodiscard]] report::Report run(const Scenario& scenario, const Policy& policy = {});
 
 /// True when some result (or the state) has no answer (status < 0).
 [[nodiscard]] bool any_failed(const report::Report& report);
 
-/// The counts and worst entries of a fault table (a plain loop over `report.faults`). The
-/// worst entry of a strategy is the answered fault set (status >= 0) with the largest final
-/// jump norm, the first in report order among equals.
+/// The counts and worst entries of a fault table (a plain loop over `report.faults`): per
+/// strategy recoverable (status ok), degraded (degraded, iteration_limit), over_torque_limit
+/// and failed (status < 0). The worst entry of a strategy is the first of its answered fault
+/// sets (status >= 0) in rank_faults' order of its final jumps (ties within the tolerance
+/// broken the same way), so it does not depend on the order of `report.faults`. The worst
+/// jump at the fault is the largest ||W dF0||, the first by joint numbers among equals.
 [[nodiscard]] report::FaultSummary summarise(const report::Report& report);
 
 /// Sorts `report.faults` worst first and sets `report.summary` (`ftforce faults`): by the
 /// optimal strategy's final_jump_norm where the report has it, else the first strategy's
-/// (no answer counts as worst), ties by the norm of jump_at_fault (larger first), then by
-/// the joint numbers (lexicographic).
+/// (no answer counts as worst). Final jumps that are equal within the Solver's tolerance
+/// rank as equal: sorted by the final jump, a run of fault sets whose final jumps are each
+/// within t * (1 + ||W F|| + max(||W dF0||)) of the run's largest (t = max(tie_tolerance,
+/// jump_tolerance), the pair's larger jump at the fault) is one tie; ties are ordered by the
+/// norm of jump_at_fault (larger first), then by the joint numbers (lexicographic).
 void rank_faults(report::Report& report);
 
 /// Every set of 1..k locked joints of `task_joints` (0-based), by size, then lexicographic.
@@ -97,9 +121,15 @@ struct PoseOutcome {
   JointVector q_out;                  ///< the pose in the scenario's units
   Status status = Status::NoState;    ///< set_state's status
   int rank = 0;                       ///< rank of P (status >= 0)
+  double task_force_norm = 0.0;       ///< ||W F|| before the fault (status >= 0), for the ranking's ties
+  double jump_tolerance = SolverOptions{}.jump_tolerance;  ///< the Solver's (SolverOptions)
+  double tie_tolerance = SolverOptions{}.tie_tolerance;    ///< the Solver's (SolverOptions)
   std::vector<double> jump_at_fault_norm;  ///< per fault set (status >= 0)
   std::vector<double> final_jump_norm;     ///< [fault * strategies + s] (status >= 0)
   std::vector<Status> statuses;            ///< [fault * strategies + s]: set_state's status when it failed
+  /// The arm cannot make the scenario's manipulator.force at this pose (report::force_unreachable):
+  /// a warning, or under the error policy the status ForceUnreachable.
+  bool force_unreachable = false;
 };
 
 /// A pose's summary, as the sweep's rows report it (the same rules as summarise).
@@ -113,6 +143,9 @@ struct SweepOptions {
   std::function<void(std::size_t done, std::size_t total)> progress;
   /// Checked before each pose; once true, the sweep stops within a pose per thread.
   const std::atomic<bool>* stop = nullptr;
+  /// With the scenario's `on_unreachable: error` (or policy.strict), a pose whose
+  /// manipulator.force the arm cannot make has no answer: status ForceUnreachable.
+  Policy policy;
 };
 
 /// Solves the scenario's fault sets (`faults`) by its strategies at every pose of `poses`:

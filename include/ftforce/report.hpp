@@ -31,11 +31,14 @@ struct FaultReport {
 /// One strategy's line of a fault summary (`ftforce faults`).
 struct StrategySummary {
   Strategy strategy = Strategy::RobotFirst;
-  int recoverable = 0;   ///< status ok
-  int degraded = 0;      ///< status > 0: a jump remains, or the iteration cap
-  int failed = 0;        ///< status < 0: no answer
+  int recoverable = 0;         ///< status ok: the jump is recovered and every limit holds
+  int degraded = 0;            ///< status degraded or iteration_limit: a jump remains, or the iteration cap
+  int over_torque_limit = 0;   ///< status over_torque_limit: a healthy motor's torque beyond its limit
+  int failed = 0;              ///< status < 0: no answer
   bool has_worst = false;      ///< some fault set has an answer
-  FaultSet worst;              ///< the answered fault set with the largest final jump norm
+  /// The answered fault set with the largest final jump norm, ties within the ranking's
+  /// tolerance broken as analysis::rank_faults breaks them (so `faults` and `sweep` agree).
+  FaultSet worst;
   double worst_final_jump = 0.0;
 };
 
@@ -85,6 +88,11 @@ struct Report {
   TaskVector task_force_residual;
   bool force_unreachable = false;       ///< |residual| > kResidualTolerance |F_given|
   Prefer prefer = Prefer::Robot;
+  /// The Solver's tolerances (SolverOptions): a final jump counts as zero within
+  /// jump_tolerance * (1 + ||W F|| + ||W dF0||); the ranking treats final jumps within
+  /// max(tie_tolerance, jump_tolerance) times that scale as equal (analysis::rank_faults).
+  double jump_tolerance = SolverOptions{}.jump_tolerance;
+  double tie_tolerance = SolverOptions{}.tie_tolerance;
   std::vector<FaultReport> faults;
   std::vector<std::string> warnings;
   /// Set by `ftforce faults` (analysis::rank_faults): written as the JSON's `summary`.
@@ -101,6 +109,10 @@ struct Report {
 /// (torque(), gravity_torque(), torque_min/max()) and the human limits in `state`.
 [[nodiscard]] std::string explain(const Solver& solver, const Cooperation& state, Status status,
                                   const FaultSet* fault = nullptr, Strategy strategy = Strategy::RobotFirst);
+
+/// True when the given manipulator force loses more than kResidualTolerance of its norm at
+/// this pose: |F_given - P J_task^T F_given| > kResidualTolerance |F_given| (`made` is P J^T F_given).
+[[nodiscard]] bool force_unreachable(const TaskVector& given, const TaskVector& made);
 
 /// The one-line problem when `report.force_unreachable` ("manipulator.force: the arm cannot
 /// make ..."), else empty; the warning's text, and the error's with --strict.

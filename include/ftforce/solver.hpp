@@ -35,15 +35,29 @@ enum class Prefer {
 };
 const char* to_string(Prefer prefer) noexcept;
 
-/// Outcome of set_state / solve. 0 ok, > 0 a usable but imperfect answer, < 0 no answer.
+/// "Outside a limit" means beyond limit -+ kBoundTolerance * (1 + |limit|), for the human's
+/// limits and the motors' (torque_violation, OverTorqueLimit, InfeasibleBeforeFault): values
+/// computed to rounding accuracy are not flagged.
+inline constexpr double kBoundTolerance = 1e-9;
+
+/// Outcome of set_state / solve. 0 ok (the jump is recovered and every limit holds), > 0 an
+/// answer that misses something (a jump remains, the iteration cap, a torque beyond its limit),
+/// < 0 no answer.
 enum class Status : int {
   Ok = 0,                 ///< the final force jump is zero (within tolerance)
   Degraded = 1,           ///< a force jump remains: the limits or the rank prevent full recovery
   IterationLimit = 2,     ///< optimal solver stopped at its iteration cap; the answer is feasible
+  /// (robot_first, human_first: they do not obey torque limits) the motor torque of a healthy
+  /// joint leaves its limit beyond the bound tolerance (Result::torque_violation says which),
+  /// whether or not the jump is recovered. The numbers stay, as information; never Ok.
+  OverTorqueLimit = 3,
   InvalidInput = -1,      ///< sizes, NaN/inf, limits min > max, a locked joint outside the task,
                           ///< or finite inputs so large that the forces or torques overflow
   InfeasibleBeforeFault = -2,  ///< the pre-fault human force or motor torque already breaks its limits
   NoState = -3,           ///< solve() called before a successful set_state()
+  /// Never from the Solver: analysis gives it to a pose whose manipulator.force the arm
+  /// cannot make when the scenario says `on_unreachable: error` (or the front end is strict).
+  ForceUnreachable = -4,
 };
 const char* to_string(Status status) noexcept;
 

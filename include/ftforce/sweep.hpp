@@ -106,17 +106,26 @@ class RowWriter {
   void append(const analysis::PoseOutcome& pose, std::size_t index, std::string& out);
   /// The document's end (JSON), nothing for CSV.
   [[nodiscard]] std::string end() const;
+  /// The warnings of the poses appended so far, one line each (empty: none): poses whose
+  /// manipulator.force the arm cannot make (their count and the first; under the error policy
+  /// their rows say force_unreachable, else their answers are for the force the arm makes).
+  [[nodiscard]] std::vector<std::string> warnings() const;
 
  private:
   const Plan& plan_;
   bool json_;
   std::size_t rows_ = 0;
+  std::size_t poses_ = 0;
+  std::size_t unreachable_ = 0;        // poses whose force the arm cannot make
+  std::size_t first_unreachable_ = 0;  // the first one's global index
+  bool unreachable_is_error_ = false;  // they got the status force_unreachable
 };
 
 /// Poses [begin, end) of `plan` as one whole document (header, rows, end): what
 /// `ftforce sweep` writes for all poses. Stops early (a partial document) when
-/// options.stop is set.
+/// options.stop is set. `warnings`, when given, receives RowWriter::warnings().
 [[nodiscard]] std::string run_text(const Plan& plan, std::size_t begin, std::size_t end, Format format,
-                                   const analysis::SweepOptions& options = {});
+                                   const analysis::SweepOptions& options = {},
+                                   std::vector<std::string>* warnings = nullptr);
 
 }  // namespace ftforce::sweep

@@ -72,7 +72,7 @@ def load_scenario(path) -> Scenario:
     return _load_scenario(_os.fspath(path))
 
 
-def solve_scenario(scenario) -> dict:
+def solve_scenario(scenario, strict=False) -> dict:
     """Run a scenario (a ``Scenario`` or a path) like ``ftforce solve --format json``.
 
     Returns that JSON document as a dict, produced by the same C++ function
@@ -80,33 +80,40 @@ def solve_scenario(scenario) -> dict:
     infinite limits are ``None``. The document is complete even where answers failed: a
     result with no answer (status below zero) carries its ``status`` and ``message``, and a
     state before the fault that has none gives the top-level ``status`` and ``message``.
+    The scenario's policies apply as in the CLI (the C++ ``analysis::run`` applies them): with
+    ``on_unreachable: error`` in the file, or ``strict=True`` (``--strict``), a
+    ``manipulator.force`` the arm cannot make raises ``ScenarioError``, as does a state whose
+    numbers overflow; otherwise the document's ``warnings`` name it.
 
     >>> out = ftforce.solve_scenario("examples/scenarios/paper_case2.yaml")
     >>> out["faults"][0]["strategies"]["optimal"]["final_jump_norm"]
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    return _solve_scenario(scenario)
+    return _solve_scenario(scenario, strict=bool(strict))
 
 
-def fault_table(scenario, up_to=None) -> dict:
+def fault_table(scenario, up_to=None, strict=False) -> dict:
     """Every fault set of a scenario at its pose, ranked worst first (``ftforce faults --format json``).
 
     ``scenario`` is a ``Scenario`` or a path. ``up_to``: every set of 1..K locked task joints
     instead of the scenario's fault sets (as ``--up-to K``). Returns the document of
     ``solve_scenario`` (1-based joints) with ``faults[]`` sorted worst first (by the optimal
     strategy's ``final_jump_norm`` where the scenario has it, else the first strategy's; ties
-    by ``jump_at_fault_norm``, then joint numbers) and a ``summary``: ``fault_sets``,
-    ``worst_jump_at_fault`` ``{locked, norm}`` and ``strategies``: per strategy ``recoverable``, ``degraded``,
-    ``failed``, ``worst`` ``{locked, final_jump_norm}``. The same C++ functions make the CLI's
-    document (analysis::rank_faults, report::to_json). ``ValueError`` for a bad ``up_to``.
+    by ``jump_at_fault_norm``, then joint numbers; final jumps equal within the tie tolerance
+    count as tied) and a ``summary``: ``fault_sets``, ``worst_jump_at_fault`` ``{locked, norm}``
+    and ``strategies``: per strategy ``recoverable`` (status ok: recovered within every
+    limit), ``degraded``, ``over_torque_limit``, ``failed``, ``worst`` ``{locked,
+    final_jump_norm}``. The same C++ functions make the CLI's document (analysis::run with the
+    scenario's policies, analysis::rank_faults, report::to_json); ``strict`` as in
+    ``solve_scenario``. ``ValueError`` for a bad ``up_to``.
 
     >>> table = ftforce.fault_table("examples/scenarios/paper_case2.yaml", up_to=2)
     >>> table["summary"]["strategies"]["optimal"]["recoverable"], table["faults"][0]["locked"]
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    return _fault_table(scenario, up_to)
+    return _fault_table(scenario, up_to, strict=bool(strict))
 
 
 def simulate(scenario):
@@ -190,7 +197,7 @@ def _frame(text: str, plan: dict):
                        na_values={c: [""] for c in numeric}, float_precision="round_trip")
 
 
-def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None, per_fault=False):
+def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None, per_fault=False, strict=False):
     """The scenario's fault table at many poses, as ``ftforce sweep`` (a pandas DataFrame).
 
     Exactly one of:
@@ -206,9 +213,13 @@ def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None,
     strategies with the torques ``J_task^T F``. The columns and values are the CLI's CSV, row
     for row: ``pose`` (0-based), [``t``], ``q1..qn`` (the scenario's unit), ``rank``,
     ``status``, ``fault_sets``, ``worst_jump_at_fault``, ``worst_jump_at_fault_locked`` and per
-    strategy S ``S_worst_final_jump``, ``S_worst_locked``, ``S_recoverable``, ``S_failed``; with
+    strategy S ``S_worst_final_jump``, ``S_worst_locked``, ``S_recoverable`` (status ok only:
+    recovered within every limit), ``S_over_torque_limit``, ``S_failed``; with
     ``per_fault=True`` one row per (pose, fault set): ``pose``, [``t``], ``q1..qn``, ``locked``,
-    ``jump_at_fault_norm``, ``S_final_jump_norm``, ``S_status``. Locked joints are text
+    ``jump_at_fault_norm``, ``S_final_jump_norm``, ``S_status``. Poses where the arm cannot
+    make the scenario's ``manipulator.force`` give a ``UserWarning``; with ``on_unreachable:
+    error`` (or ``strict=True``, the CLI's ``--strict``) they are rows with the status
+    ``force_unreachable`` and no answers. Locked joints are text
     (``"2+4"``, 1-based); a cell the CSV leaves empty is NaN (numbers) or ``""`` (text), so an
     integer column with a pose without an answer (``rank``) is float.
 
@@ -226,7 +237,7 @@ def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None,
     spec = _pose_spec(grid, samples, seed, path)
     workers = _threads(threads)
     plan = _core._sweep_plan(scenario, per_fault=per_fault, **spec)
-    text = _core._sweep_text(scenario, per_fault=per_fault, threads=workers, **spec)
+    text = _core._sweep_text(scenario, per_fault=per_fault, threads=workers, strict=bool(strict), **spec)
     return _frame(text, plan)
 
 
