@@ -11,6 +11,8 @@
 #include "ftforce/sweep.hpp"
 #include "ftforce/urdf.hpp"
 
+#include "../src/text.hpp"  // how names are quoted in messages, as the library quotes them
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -267,12 +269,9 @@ Cooperation make_state(const Solver& solver, py::handle q, py::handle manipulato
 }
 
 Solver make_solver(const Chain& chain, const std::vector<std::string>& components, py::object joints,
-                   const std::string& frame, py::object torque_limits, bool gravity, const std::string& prefer,
+                   const std::string& frame, py::object torque_limits, py::object gravity, const std::string& prefer,
                    py::object weights, double rank_tolerance, double jump_tolerance, double tie_tolerance,
                    int max_iterations, bool fast_paths) {
-  if (!weights.is_none()) {
-    value_error("weights: not supported by this version of the C++ Solver (the optimum is lexicographic); pass None");
-  }
   ForceTask task;
   task.frame = frame_arg(frame);
   task.components.clear();
@@ -282,13 +281,30 @@ Solver make_solver(const Chain& chain, const std::vector<std::string>& component
     task.components.push_back(*c);
   }
   if (!joints.is_none()) task.joints = joint_list(joints, "joints");
+  if (!weights.is_none()) {
+    // One per component, as the scenario's task.weights (resolve_task checks that each is > 0, finite).
+    const auto m = static_cast<py::ssize_t>(task.components.size());
+    Array a = vector_arg(weights, "weights", m);
+    task.weights.assign(a.data(), a.data() + m);
+  }
   task.rank_tolerance = rank_tolerance;
   // The task joints as the Solver will use them (resolve_task throws naming the problem).
   const ForceTask resolved = resolve_task(chain, task);
   const auto nt = static_cast<py::ssize_t>(resolved.joints.size());
 
   SolverOptions options;
-  options.gravity = gravity;
+  // As the scenario's `gravity`: None means "where the model has link masses"; True on a model
+  // without them is the same error as `gravity: true` in a file (never a silent tau + U).
+  if (gravity.is_none()) {
+    options.gravity = chain.has_inertials();
+  } else {
+    if (!py::isinstance<py::bool_>(gravity)) value_error("gravity: expected None, True or False");
+    options.gravity = gravity.cast<bool>();
+    if (options.gravity && !chain.has_inertials()) {
+      value_error("gravity: true needs the link masses, and robot " + detail::in_quotes(chain.name()) +
+                  " has none (pass gravity=False or None)");
+    }
+  }
   options.prefer = prefer_arg(prefer);
   options.jump_tolerance = jump_tolerance;
   options.tie_tolerance = tie_tolerance;
@@ -977,14 +993,16 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init(&make_solver), py::arg("chain"),
            py::arg("components") = std::vector<std::string>{"fx", "fy", "fz"},
            py::arg("joints") = py::make_tuple(0, 1, 2), py::arg("frame") = "tool",
-           py::arg("torque_limits") = py::none(), py::arg("gravity") = true, py::arg("prefer") = "robot",
+           py::arg("torque_limits") = py::none(), py::arg("gravity") = py::none(), py::arg("prefer") = "robot",
            py::arg("weights") = py::none(), py::kw_only(), py::arg("rank_tolerance") = 1e-10,
            py::arg("jump_tolerance") = 1e-9, py::arg("tie_tolerance") = 1e-7, py::arg("max_iterations") = 0, py::arg("fast_paths") = true,
            "components: task wrench components in the order fx fy fz mx my mz (a subsequence). joints: 0-based "
            "chain joints that produce the force, increasing (None: all). frame: 'tool' or 'base'. torque_limits: "
-           "None (the model's), 'none' (no limits) or (min, max), each a number or shape (nt,). gravity: bound "
-           "the motor torque G + tau + U (needs inertials) instead of tau + U. prefer: 'robot' or 'human' "
-           "(optimal's tie-break). weights: only None (the C++ optimum is lexicographic). ValueError names "
+           "None (the model's), 'none' (no limits) or (min, max), each a number or shape (nt,). gravity: True "
+           "bounds the motor torque G + tau + U (needs link masses: ValueError without them, as gravity: true "
+           "in a scenario), False tau + U, None (default) True where the model has masses. prefer: 'robot' or "
+           "'human' (optimal's tie-break). weights: None (all 1) or one positive weight per component, as the "
+           "scenario's task.weights: every jump norm is ||W v|| and optimal minimises ||W dF||. ValueError names "
            "a bad argument.")
       .def_property_readonly("chain", &Solver::chain, "A copy of the Solver's chain.")
       .def_property_readonly("components", [](const Solver& s) { return component_names(s.task()); },

@@ -1,6 +1,7 @@
-"""One behaviour for every front end (issue 20): the scenario's on_unreachable is applied by
-solve_scenario, fault_table and sweep as by the CLI, and the statuses (over_torque_limit,
-force_unreachable) reach Python as the JSON names them."""
+"""One behaviour for every front end (issue 20): the Python Solver's weights and gravity equal
+the scenario's and the CLI's, the scenario's on_unreachable is applied by solve_scenario,
+fault_table and sweep as by the CLI, and the statuses (over_torque_limit, force_unreachable)
+reach Python as the JSON names them."""
 import json
 import subprocess
 import warnings
@@ -10,6 +11,8 @@ import pytest
 
 import ftforce
 from conftest import CLI, SCENARIOS
+
+PANDA = SCENARIOS / "panda_wrench.yaml"
 
 # A straight 2R arm (both links along x at q = 0) pushing along itself: a force it cannot make.
 STRAIGHT_2R = """robot:
@@ -31,6 +34,79 @@ def cli(*args):
     if not CLI.exists():
         pytest.skip(f"the ftforce CLI is not built ({CLI})")
     return subprocess.run([str(CLI), *map(str, args)], capture_output=True, text=True)
+
+
+def weighted_panda(tmp_path):
+    path = tmp_path / "panda_weights.yaml"
+    path.write_text(PANDA.read_text().replace("  joints: [1, 2, 3, 4, 5, 6, 7]\n",
+                                              "  joints: [1, 2, 3, 4, 5, 6, 7]\n  weights: [1, 1, 1, 10, 10, 10]\n"))
+    return path
+
+
+def test_solver_weights_equal_the_scenario_and_the_cli(tmp_path):
+    path = weighted_panda(tmp_path)
+    doc = json.loads(cli("solve", path, "--format", "json").stdout)
+    assert doc["weights"] == [1, 1, 1, 10, 10, 10]
+    sc = ftforce.load_scenario(path)
+    solver = ftforce.Solver(ftforce.robot("panda"), components=("fx", "fy", "fz", "mx", "my", "mz"), joints=None,
+                            weights=[1, 1, 1, 10, 10, 10])
+    plain = ftforce.Solver(ftforce.robot("panda"), components=("fx", "fy", "fz", "mx", "my", "mz"), joints=None)
+    differs = False
+    for strategy in ("robot_first", "human_first", "optimal"):
+        ref = doc["faults"][0]["strategies"][strategy]
+        r = solver.solve(**sc.state(), faults=3, strategy=strategy)
+        # The same numbers as the CLI, to the last bit: the same C++ Solver with the same weights.
+        assert r.status_name == ref["status"], strategy
+        assert r.final_jump_norm == ref["final_jump_norm"], strategy
+        assert r.jump_at_fault.tolist() == doc["faults"][0]["jump_at_fault"]
+        assert r.final_jump.tolist() == ref["final_jump"], strategy
+        healthy = [k for k in range(7) if k != 3]
+        assert r.torque_change[healthy].tolist() == [ref["torque_change"][k] for k in healthy], strategy
+        # The norm is the weighted one: ||W dF||, not ||dF||.
+        w = np.array([1, 1, 1, 10, 10, 10.0])
+        assert r.final_jump_norm == pytest.approx(np.linalg.norm(w * r.final_jump), rel=1e-12, abs=1e-12)
+        unweighted = plain.solve(**sc.state(), faults=3, strategy=strategy)
+        differs = differs or unweighted.final_jump_norm != r.final_jump_norm
+    assert differs
+    # The scenario's own Solver is the same Solver.
+    again = sc.solver().solve(**sc.state(), faults=3, strategy="optimal")
+    assert again.final_jump_norm == doc["faults"][0]["strategies"]["optimal"]["final_jump_norm"]
+
+
+@pytest.mark.parametrize("weights, text", [
+    ([1, 1, 1], r"weights: expected shape \(6,\), got \(3,\)"),
+    ([1, 1, 0, 1, 1, 1], r"weight 3 \(fz\) must be positive and finite"),
+    ([1, 1, 1, 1, -1, 1], r"weight 5 \(my\) must be positive and finite"),
+    ([1, 1, 1, 1, 1, np.nan], r"weight 6 \(mz\) must be positive and finite"),
+    ("heavy", r"weights: expected an array of numbers"),
+])
+def test_solver_weights_errors(weights, text):
+    with pytest.raises(ValueError, match=text):
+        ftforce.Solver(ftforce.robot("panda"), components=("fx", "fy", "fz", "mx", "my", "mz"), joints=None,
+                       weights=weights)
+
+
+def test_solver_gravity_true_without_link_masses_is_the_scenarios_error(tmp_path):
+    for name in ("planar3", "iiwa14"):
+        chain = ftforce.robot(name)
+        assert not chain.has_inertials
+        with pytest.raises(ValueError, match=f"gravity: true needs the link masses, and robot '{name}' has none"):
+            ftforce.Solver(chain, gravity=True)
+        # The scenario file says the same.
+        path = tmp_path / f"{name}.yaml"
+        n = chain.dof
+        path.write_text(f"robot: {name}\nangle_unit: rad\nq: {[0.3] * n}\nmanipulator: {{force: [1, 2, 3]}}\n"
+                        "human: {force: [0, 0, 0], limit: none}\nfaults: [[2]]\ngravity: true\n")
+        with pytest.raises(ftforce.ScenarioError, match=f"gravity: true needs the link masses, and robot '{name}' has none"):
+            ftforce.load_scenario(path)
+        # None (the default) and False: tau + U.
+        assert not ftforce.Solver(chain).motor_torque_bounded
+        assert not ftforce.Solver(chain, gravity=False).motor_torque_bounded
+    puma = ftforce.robot("puma560")
+    assert ftforce.Solver(puma).motor_torque_bounded and ftforce.Solver(puma, gravity=True).motor_torque_bounded
+    assert not ftforce.Solver(puma, gravity=False).motor_torque_bounded
+    with pytest.raises(ValueError, match="gravity: expected None, True or False"):
+        ftforce.Solver(puma, gravity="yes")
 
 
 def test_on_unreachable_error_is_applied_as_by_the_cli(tmp_path):
