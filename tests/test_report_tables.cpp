@@ -205,13 +205,15 @@ TEST(ReportTables, LatexOfSolveAndFaultsIsBooktabsAndRectangular) {
     EXPECT_EQ(tables[0][2 + k][0], report::locked_label(faults.faults[k].faults));
     EXPECT_EQ(tables[0][2 + k][4], fixed4(faults.faults[k].results[1].final_jump_norm));
   }
-  EXPECT_EQ(tables[1][0], (std::vector<std::string>{"strategy", "recovered", "degraded", "failed", "worst: locked",
-                                                    "worst \\|dF\\| (N)"}));
+  // (The summary has over_torque_limit since issue 20, so its column is there.)
+  EXPECT_EQ(tables[1][0], (std::vector<std::string>{"strategy", "recovered", "degraded", "over torque limit", "failed",
+                                                    "worst: locked", "worst \\|dF\\| (N)"}));
   for (std::size_t i = 0; i < faults.summary->strategies.size(); ++i) {
     const report::StrategySummary& k = faults.summary->strategies[i];
     EXPECT_EQ(tables[1][2 + i][1], std::to_string(k.recoverable));
     EXPECT_EQ(tables[1][2 + i][2], std::to_string(k.degraded));
-    EXPECT_EQ(tables[1][2 + i][3], std::to_string(k.failed));
+    EXPECT_EQ(tables[1][2 + i][3], std::to_string(k.over_torque_limit));
+    EXPECT_EQ(tables[1][2 + i][4], std::to_string(k.failed));
   }
 }
 
