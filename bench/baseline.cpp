@@ -475,6 +475,11 @@ void Baseline::solve(const FaultSet& faults, Strategy strategy, BaselineResult& 
   out.human_force = human;
   out.status = Status::Ok;
   finish(healthy, out);
+  // The paper's strategies ignore the torque limits: beyond a healthy motor's, the status says
+  // so whatever the jump (docs/scenario-format.md, the status table).
+  for (int k : healthy) {
+    if ((out.torque_violation >> k) & 1u) out.status = Status::OverTorqueLimit;
+  }
 }
 
 void Baseline::optimal(const Eigen::MatrixXd& pkh, const std::vector<int>& healthy, BaselineResult& out) {

@@ -305,8 +305,10 @@ Solver make_solver(const Chain& chain, const std::vector<std::string>& component
   if (gravity.is_none()) {
     options.gravity = chain.has_inertials();
   } else {
-    if (!py::isinstance<py::bool_>(gravity)) value_error("gravity: expected None, True or False");
-    options.gravity = gravity.cast<bool>();
+    const bool is_bool = py::isinstance<py::bool_>(gravity) ||
+                         py::isinstance(gravity, py::module_::import("numpy").attr("bool_"));
+    if (!is_bool) value_error("gravity: expected None, True or False");
+    options.gravity = PyObject_IsTrue(gravity.ptr()) == 1;
     if (options.gravity && !chain.has_inertials()) {
       value_error("gravity: true needs the link masses, and robot " + detail::in_quotes(chain.name()) +
                   " has none (pass gravity=False or None)");

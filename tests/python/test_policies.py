@@ -105,6 +105,7 @@ def test_solver_gravity_true_without_link_masses_is_the_scenarios_error(tmp_path
     puma = ftforce.robot("puma560")
     assert ftforce.Solver(puma).motor_torque_bounded and ftforce.Solver(puma, gravity=True).motor_torque_bounded
     assert not ftforce.Solver(puma, gravity=False).motor_torque_bounded
+    assert not ftforce.Solver(puma, gravity=np.bool_(False)).motor_torque_bounded
     with pytest.raises(ValueError, match="gravity: expected None, True or False"):
         ftforce.Solver(puma, gravity="yes")
 
