@@ -76,6 +76,7 @@ add_library(ftforce
   src/report.cpp
   src/input.cpp
   src/number.cpp
+  src/suggest.cpp
   src/analysis.cpp
   src/sweep.cpp
   src/simulation_report.cpp

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <sstream>
 
 namespace ftforce {
 
@@ -27,6 +28,7 @@ NumberText read_number(std::string_view text) {
     out.value = std::numeric_limits<double>::quiet_NaN();
     return out;
   }
+  out.error = NumberError::NotANumber;
   out.problem = "is not a number";
   std::string_view body = text;
   // from_chars takes '-' but not '+'; accept both as users write them.
@@ -47,6 +49,7 @@ NumberText read_number(std::string_view text) {
     // Beyond the range, or so small that it rounds to zero: strtod tells which.
     const std::string copy(body);
     const double rounded = std::strtod(copy.c_str(), nullptr);
+    out.error = std::isinf(rounded) ? NumberError::OutOfRange : NumberError::TooSmall;
     out.problem = std::isinf(rounded) ? "is out of range (larger in magnitude than 1.8e308)"
                                       : "is too small in magnitude for a double (below 4.9e-324; write 0 for zero)";
     return out;
@@ -54,8 +57,30 @@ NumberText read_number(std::string_view text) {
   if (ec != std::errc()) return out;
   out.ok = true;
   out.value = value;
+  out.error = NumberError::None;
   out.problem.clear();
   return out;
+}
+
+std::string echo_number(double value) {
+  if (std::isnan(value)) return ".nan";
+  if (std::isinf(value)) return value > 0 ? ".inf" : "-.inf";
+  if (value == 0.0) value = 0.0;  // no "-0"
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+std::string finite_problem(double value, AllowedInfinity allowed) {
+  if (std::isnan(value)) return "must be a number, got .nan";
+  if (!std::isinf(value)) return {};
+  if (allowed == AllowedInfinity::Positive && value > 0) return {};
+  if (allowed == AllowedInfinity::Negative && value < 0) return {};
+  std::string only;
+  if (allowed == AllowedInfinity::Positive) only = " (only .inf, for no bound, is allowed here)";
+  if (allowed == AllowedInfinity::Negative) only = " (only -.inf, for no bound, is allowed here)";
+  return "must be a finite number, got " + echo_number(value) + only;
 }
 
 }  // namespace ftforce

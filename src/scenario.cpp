@@ -8,6 +8,7 @@
 #include "ftforce/number.hpp"
 #include "ftforce/robots.hpp"
 #include "ftforce/urdf.hpp"
+#include "suggest.hpp"
 #include "text.hpp"
 
 #include <yaml-cpp/eventhandler.h>
@@ -50,12 +51,6 @@ std::string format_message(const std::string& source, int line, const std::strin
   return text + printable(problem);
 }
 
-std::string join(const std::vector<std::string>& items, const std::string& separator = ", ") {
-  std::string out;
-  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
-  return out;
-}
-
 // Shortest form that reads back as the same double, for messages.
 std::string number_text(double value) {
   if (std::isnan(value)) return ".nan";
@@ -67,57 +62,9 @@ std::string number_text(double value) {
   return out.str();
 }
 
-// Edit distance (optimal string alignment: insertions, deletions, substitutions and
-// transpositions of neighbours count 1), case-insensitive, for "did you mean".
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  const auto same = [](char x, char y) {
-    return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-  };
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (same(a[i - 1], b[j - 1]) ? 0u : 1u)});
-      if (i > 1 && j > 1 && same(a[i - 1], b[j - 2]) && same(a[i - 2], b[j - 1])) {
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-      }
-    }
-  }
-  return d[a.size()][b.size()];
-}
-
-// The closest candidate when it is close enough to be a plausible typo, else empty.
-std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
-  // No typo of a key or a name is that long; the edit distance of a 5 MB word would take seconds.
-  if (word.size() > detail::kEchoLimit) return {};
-  std::string best;
-  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
-  for (const std::string& c : candidates) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_distance) {
-      best_distance = d;
-      best = c;
-    }
-  }
-  // Close enough to be a typo: one edit for short words, a third of the length for long ones.
-  const std::size_t close = std::max<std::size_t>(1, std::min(word.size(), best.size()) / 3);
-  if (best_distance <= close && best_distance < word.size()) return best;
-  // A word that begins with a candidate, or the start of one ("degrees" for "deg").
-  for (const std::string& c : candidates) {
-    const std::size_t n = std::min(word.size(), c.size());
-    if (n >= 3 && edit_distance(word.substr(0, n), c.substr(0, n)) == 0) return c;
-  }
-  return {};
-}
-
-// "(did you mean 'x'?)" or "(one of: a, b, c)".
-std::string choices_hint(const std::string& word, const std::vector<std::string>& candidates,
-                         const std::string& list_label = "one of") {
-  const std::string near = nearest(word, candidates);
-  if (!near.empty()) return "(did you mean " + in_quotes(near) + "?)";
-  return "(" + list_label + ": " + join(candidates) + ")";
-}
+using detail::choices_hint;
+using detail::join;
+using detail::nearest;
 
 // A YAML node with where it came from: its key path and line (1-based, 0 unknown).
 struct Item {
@@ -342,7 +289,7 @@ class Parser {
     // The same reader as the command line's (ftforce/number.hpp).
     const NumberText read = read_number(item.node.Scalar());
     if (!read.ok) {
-      if (read.problem == "is not a number") fail(item, "expected a number, got " + describe(item.node));
+      if (read.error == NumberError::NotANumber) fail(item, "expected a number, got " + describe(item.node));
       fail(item, in_quotes(item.node.Scalar()) + " " + read.problem);
     }
     const double value = read.value;

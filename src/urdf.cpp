@@ -2,6 +2,7 @@
 #include "ftforce/urdf.hpp"
 
 #include "ftforce/input.hpp"
+#include "suggest.hpp"
 #include "text.hpp"
 
 #include <console_bridge/console.h>
@@ -9,7 +10,6 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -56,30 +56,12 @@ std::string format_double(double value) {
   return out.str();
 }
 
-// Case-insensitive Levenshtein distance, for "did you mean" lists.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // "(did you mean: a, b)" from the closest link names, or a short list of the links.
 std::string suggest_links(const ::urdf::ModelInterface& model, const std::string& name) {
   std::vector<std::pair<std::size_t, std::string>> scored;
   for (const auto& [link_name, link] : model.links_) {
     if (name.size() > detail::kEchoLimit) break;  // no typo is that long (and it would take seconds)
-    scored.emplace_back(edit_distance(name, link_name), link_name);
+    scored.emplace_back(detail::edit_distance(name, link_name), link_name);
   }
   std::sort(scored.begin(), scored.end());
   const std::size_t close = std::max<std::size_t>(2, name.size() / 3);

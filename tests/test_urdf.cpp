@@ -590,6 +590,13 @@ TEST(UrdfErrors, UnknownTipLink) {
   EXPECT_CONTAINS(message, "unknown tip link 'flange'");
 }
 
+// The project's one edit distance counts a swap of neighbours as one edit, as a typist makes
+// it: two swaps are two edits (within a third of the name), not four substitutions.
+TEST(UrdfErrors, UnknownLinkWithSwappedLettersIsSuggested) {
+  const std::string message = message_of<std::invalid_argument>([] { (void)load("erd_panda.urdf", "", "pnada_hnad"); });
+  EXPECT_CONTAINS(message, "unknown tip link 'pnada_hnad' (did you mean: panda_hand?)");
+}
+
 TEST(UrdfErrors, NoPathAcrossBranches) {
   const std::string message = message_of<std::invalid_argument>(
       [] { (void)load("erd_panda.urdf", "panda_leftfinger", "panda_rightfinger"); });
