@@ -73,6 +73,11 @@ add_library(ftforce
   src/urdf.cpp
   src/bundled.cpp
   src/scenario.cpp
+  src/scenario_analysis.cpp
+  src/scenario_robot.cpp
+  src/scenario_simulation.cpp
+  src/scenario_state.cpp
+  src/yaml_reader.cpp
   src/report.cpp
   src/input.cpp
   src/number.cpp

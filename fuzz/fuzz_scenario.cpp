@@ -9,7 +9,7 @@
 // __builtin_trap()).
 //
 // File system: a relative URDF path is resolved against base_dir by the parser
-// (src/scenario.cpp, Parser::urdf_robot: `base_dir / path` when the path is relative and
+// (src/scenario_robot.cpp, urdf_robot: `base_dir / path` when the path is relative and
 // base_dir is not empty), so base_dir is a directory that does not exist: every URDF load
 // fails cleanly with "no such file" (also for "../x": the kernel resolves "..", it does not
 // strip it). An absolute path bypasses base_dir; inputs whose robot.urdf is absolute
@@ -53,7 +53,7 @@ constexpr const char* kBaseDir = "/nonexistent-ftforce-fuzz-dir";
 constexpr const char* kSource = "fuzz.yaml";
 
 // True when the input names an absolute robot.urdf path (the parser would open it as is).
-// Mirrors Parser::parse_robot / urdf_robot: the (first) document -> key "robot" (a map) ->
+// Mirrors sections::read_robot / urdf_robot: the (first) document -> key "robot" (a map) ->
 // key "urdf" (a scalar). The parser rejects a file of several documents before it looks at
 // the robot, so the first document is all that matters. YAML::Load, not LoadAll (yaml-cpp
 // 0.7's LoadAll loops forever on a stray ',': finding 1 of docs/testing.md).
