@@ -80,6 +80,7 @@ add_library(ftforce
   src/yaml_reader.cpp
   src/report.cpp
   src/input.cpp
+  src/limits.cpp
   src/number.cpp
   src/suggest.cpp
   src/analysis.cpp

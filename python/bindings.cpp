@@ -5,6 +5,7 @@
 // Joints are 0-based here as in the C++ API; solve_scenario's JSON is 1-based, as the CLI's.
 #include "ftforce/ftforce.hpp"
 #include "ftforce/analysis.hpp"
+#include "ftforce/limits.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/simulation.hpp"
@@ -21,6 +22,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -266,6 +268,108 @@ Cooperation make_state(const Solver& solver, py::handle q, py::handle manipulato
   return c;
 }
 
+double number(py::handle object, const std::string& name) {
+  try {
+    if (py::isinstance<py::str>(object) || py::isinstance<py::bool_>(object)) throw py::cast_error();
+    return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(object)));
+  } catch (py::error_already_set&) {
+  } catch (py::cast_error&) {
+  }
+  value_error(name + ": expected a number");
+}
+
+// ---- limits ----------------------------------------------------------------------------------
+
+// A number read for a limit or a DH row: not text, not a bool, not NaN, and an infinity only
+// where `allowed` says (ftforce/number.hpp, the scenario reader's messages).
+double checked_number(py::handle object, const std::string& name, AllowedInfinity allowed) {
+  const double value = number(object, name);
+  const std::string problem = finite_problem(value, allowed);
+  if (!problem.empty()) value_error(name + ": " + problem);
+  return value;
+}
+
+// A limit given to Python, as limits::read asks for it (ftforce/limits.hpp, the one grammar of
+// the scenario file's limits): the word "none"; a number; a dict {"min": ..., "max": ...} or a
+// pair (min, max), each side a number or an array of one value per entry. `expected` is the
+// message for a value of another shape.
+class PyLimit final : public limits::Value {
+ public:
+  PyLimit(py::handle object, std::string name, std::string expected, bool side = false)
+      : object_(object), name_(std::move(name)), expected_(std::move(expected)), side_(side) {}
+
+  limits::Shape shape() override {
+    if (py::isinstance<py::str>(object_)) {
+      return !side_ && object_.cast<std::string>() == "none" ? limits::Shape::NoneWord : limits::Shape::Other;
+    }
+    if (py::isinstance<py::dict>(object_)) return side_ ? limits::Shape::Other : limits::Shape::Map;
+    if (py::isinstance<py::bool_>(object_)) return limits::Shape::Other;
+    if (py::isinstance<py::array>(object_)) {
+      const py::array a = py::reinterpret_borrow<py::array>(object_);
+      if (a.ndim() == 0) return limits::Shape::Number;
+      if (side_) return limits::Shape::List;
+      return a.ndim() == 1 && a.shape(0) == 2 ? limits::Shape::Map : limits::Shape::Other;
+    }
+    if (py::isinstance<py::sequence>(object_)) {
+      if (side_) return limits::Shape::List;
+      return py::len(object_) == 2 ? limits::Shape::Map : limits::Shape::Other;
+    }
+    if (py::isinstance<py::float_>(object_) || py::isinstance<py::int_>(object_) || py::hasattr(object_, "__float__")) {
+      return limits::Shape::Number;
+    }
+    return limits::Shape::Other;
+  }
+  void check_sides() override {
+    if (!py::isinstance<py::dict>(object_)) return;  // a pair has two sides and nothing else
+    for (auto [key, value] : object_.cast<py::dict>()) {
+      const std::string name = py::str(key);
+      if (name != "min" && name != "max") value_error(name_ + "." + name + ": unknown key (expected min, max)");
+    }
+  }
+  std::unique_ptr<limits::Value> side(bool max, const std::string& hint) override {
+    const char* key = max ? "max" : "min";
+    if (py::isinstance<py::dict>(object_)) {
+      const py::dict map = object_.cast<py::dict>();
+      if (!map.contains(key)) value_error(name_ + "." + key + ": missing required key (" + hint + ")");
+      return std::make_unique<PyLimit>(map[key], name_ + "." + key, expected_, true);
+    }
+    const py::sequence pair = object_.cast<py::sequence>();
+    return std::make_unique<PyLimit>(pair[max ? 1 : 0], name_ + (max ? "[1]" : "[0]"), expected_, true);
+  }
+  double number(AllowedInfinity allowed) override { return checked_number(object_, name_, allowed); }
+  std::vector<double> numbers(std::size_t size, const std::string&, AllowedInfinity allowed) override {
+    const auto n = static_cast<py::ssize_t>(size);
+    const std::string shape = shape_text({n});
+    Array a = as_array(object_, name_, "() or " + shape);
+    std::vector<double> out(size);
+    if (a.ndim() == 0) {
+      // A number on a side of the pair bounds every entry alike.
+      std::fill(out.begin(), out.end(), checked_number(object_, name_, allowed));
+    } else if (a.ndim() == 1 && a.shape(0) == n) {
+      for (py::ssize_t i = 0; i < n; ++i) {
+        const double value = a.at(i);
+        const std::string problem = finite_problem(value, allowed);
+        if (!problem.empty()) value_error(name_ + "[" + std::to_string(i) + "]: " + problem);
+        out[static_cast<std::size_t>(i)] = value;
+      }
+    } else {
+      value_error(name_ + ": expected a number or shape " + shape + ", got " + shape_of(a));
+    }
+    return out;
+  }
+  [[noreturn]] void fail(const std::string& problem) override { value_error(name_ + ": " + problem); }
+  [[noreturn]] void fail_entry(std::size_t index, const std::string& problem) override {
+    value_error(name_ + "[" + std::to_string(index) + "]: " + problem);
+  }
+  [[noreturn]] void fail_shape() override { value_error(name_ + ": " + expected_); }
+
+ private:
+  py::handle object_;
+  std::string name_;
+  std::string expected_;
+  bool side_;
+};
+
 Solver make_solver(const Chain& chain, const std::vector<std::string>& components, py::object joints,
                    const std::string& frame, py::object torque_limits, bool gravity, const std::string& prefer,
                    py::object weights, double rank_tolerance, double jump_tolerance, double tie_tolerance,
@@ -294,33 +398,21 @@ Solver make_solver(const Chain& chain, const std::vector<std::string>& component
   options.tie_tolerance = tie_tolerance;
   options.max_iterations = max_iterations;
   options.fast_paths = fast_paths;
-  if (py::isinstance<py::str>(torque_limits)) {
-    if (torque_limits.cast<std::string>() != "none") {
-      value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
+  if (!torque_limits.is_none()) {
+    // The scenario file's grammar of limits (ftforce/limits.hpp), in Python's syntax.
+    PyLimit value(torque_limits, "torque_limits", "expected None, \"none\" or a pair (min, max)");
+    limits::Spec spec;
+    spec.size = static_cast<std::size_t>(nt);
+    for (int j : resolved.joints) spec.labels.push_back("joint " + std::to_string(j + 1));
+    spec.why = "one per task joint";
+    spec.side_unit = "N m per task joint";
+    const limits::Bounds bounds = limits::read(value, spec);
+    if (bounds.none) {
+      options.no_torque_limits = true;
+    } else {
+      options.torque_min = Eigen::Map<const Eigen::VectorXd>(bounds.min.data(), nt);
+      options.torque_max = Eigen::Map<const Eigen::VectorXd>(bounds.max.data(), nt);
     }
-    options.no_torque_limits = true;
-  } else if (!torque_limits.is_none()) {
-    py::sequence pair;
-    try {
-      pair = torque_limits.cast<py::sequence>();
-    } catch (py::cast_error&) {
-      value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
-    }
-    if (pair.size() != 2) value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
-    auto side = [&](py::handle object, const char* name) {
-      Array a = as_array(object, name, "() or " + shape_text({nt}));
-      TaskJointVector v(nt);
-      if (a.ndim() == 0) {
-        v.setConstant(*a.data());
-      } else if (a.ndim() == 1 && a.shape(0) == nt) {
-        v = Eigen::Map<const Eigen::VectorXd>(a.data(), nt);
-      } else {
-        value_error(std::string(name) + ": expected a number or shape " + shape_text({nt}) + ", got " + shape_of(a));
-      }
-      return v;
-    };
-    options.torque_min = side(pair[0], "torque_limits[0]");
-    options.torque_max = side(pair[1], "torque_limits[1]");
   }
   return Solver(chain, task, options);
 }
@@ -492,16 +584,6 @@ JointType joint_type_arg(const std::string& name, const std::string& where) {
   if (name == "revolute") return JointType::Revolute;
   if (name == "prismatic") return JointType::Prismatic;
   value_error(where + ".type: '" + name + "' is not one of: revolute, prismatic");
-}
-
-double number(py::handle object, const std::string& name) {
-  try {
-    if (py::isinstance<py::str>(object) || py::isinstance<py::bool_>(object)) throw py::cast_error();
-    return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(object)));
-  } catch (py::error_already_set&) {
-  } catch (py::cast_error&) {
-  }
-  value_error(name + ": expected a number");
 }
 
 Chain make_dh(py::object rows, const std::string& convention, const std::string& name, py::object base,

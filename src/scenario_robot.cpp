@@ -63,25 +63,6 @@ Robot urdf_robot(const Reader& r, const Item& item, const std::string& base_dir)
   }
 }
 
-void torque_limit(Reader& r, const Item& item, double& min, double& max) {
-  if (item.node.IsMap()) {
-    r.check_keys(item, {"min", "max"});
-    min = r.number(r.require(item, "min", "N m; -.inf for none"), AllowedInfinity::Negative);
-    max = r.number(r.require(item, "max", "N m; .inf for none"), AllowedInfinity::Positive);
-    if (min > max) {
-      r.fail(item, "min " + echo_number(min) + " is greater than max " + echo_number(max));
-    }
-    return;
-  }
-  if (!item.node.IsScalar()) {
-    r.fail(item, "expected a number (symmetric limit) or {min: ..., max: ...}, got " + yaml::describe(item.node));
-  }
-  const double limit = r.number(item, AllowedInfinity::Positive);
-  if (limit < 0) r.fail(item, "a symmetric limit must be >= 0, got " + echo_number(limit));
-  min = -limit;
-  max = limit;
-}
-
 Joint inline_joint(Reader& r, const Item& item, DhConvention convention, const Units& units) {
   r.expect_map(item, "a map such as {type: revolute, a: 0.5, alpha: 0, d: 0.05}");
   r.check_keys(item, {"type", "name", "a", "alpha", "d", "theta", "offset", "q_min", "q_max", "torque_limit",
@@ -123,7 +104,15 @@ Joint inline_joint(Reader& r, const Item& item, DhConvention convention, const U
     r.fail(item, "q_min " + echo_number(joint.q_min / q_factor) + " is greater than q_max " +
                      echo_number(joint.q_max / q_factor));
   }
-  if (std::optional<Item> limit = r.find(item, "torque_limit")) torque_limit(r, *limit, joint.torque_min, joint.torque_max);
+  if (std::optional<Item> limit = r.find(item, "torque_limit")) {
+    yaml::LimitItem value(r, *limit, "expected a number (symmetric limit) or {min: ..., max: ...}, got ");
+    limits::Spec spec;
+    spec.single = true;
+    spec.side_unit = "N m";
+    const limits::Bounds bounds = limits::read(value, spec);
+    joint.torque_min = bounds.min[0];
+    joint.torque_max = bounds.max[0];
+  }
   std::optional<Item> mass = r.find(item, "mass");
   std::optional<Item> com = r.find(item, "com");
   if (com && !mass) r.fail(*com, "a centre of mass needs the link's mass (add 'mass')");

@@ -1,14 +1,13 @@
 // scenario_state.cpp — the sections of the cooperation before the fault: `q` (the pose),
 // `task` (which force, in which frame, by which joints), `manipulator` and `human` (their
 // shares of the force and their limits).
-// Room: scenario reader. May touch chain, task, solver options.
+// Room: scenario reader. May touch chain, task, solver options, limits.
 #include "scenario_sections.hpp"
 
 #include "suggest.hpp"
 #include "text.hpp"
 
 #include <charconv>
-#include <limits>
 #include <stdexcept>
 #include <system_error>
 
@@ -16,8 +15,6 @@ namespace ftforce::sections {
 namespace {
 
 using detail::in_quotes;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string components_why(const ForceTask& task) {
   return "one per task component, task.components has " + std::to_string(task.components.size());
@@ -169,33 +166,18 @@ void read_manipulator(Reader& r, const Item& item, const ForceTask& task, Cooper
     state.torque = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
   }
   if (std::optional<Item> limit = r.find(item, "torque_limit")) {
-    if (yaml::is_word(*limit, "none")) {
+    yaml::LimitItem value(r, *limit, "expected {min: [...], max: [...]}, a list of symmetric limits, or none; got ");
+    limits::Spec spec;
+    spec.size = nt;
+    for (int j : task.joints) spec.labels.push_back("joint " + std::to_string(j + 1));
+    spec.why = joints_why;
+    spec.side_unit = "N m per task joint";
+    const limits::Bounds bounds = limits::read(value, spec);
+    if (bounds.none) {
       options.no_torque_limits = true;
-    } else if (limit->node.IsMap()) {
-      r.check_keys(*limit, {"min", "max"});
-      const std::vector<double> lo = r.numbers(r.require(*limit, "min", "N m per task joint; -.inf for none"), nt,
-                                               joints_why, AllowedInfinity::Negative);
-      const std::vector<double> hi = r.numbers(r.require(*limit, "max", "N m per task joint; .inf for none"), nt,
-                                               joints_why, AllowedInfinity::Positive);
-      for (std::size_t i = 0; i < nt; ++i) {
-        if (lo[i] > hi[i]) {
-          r.fail(*limit, "joint " + std::to_string(task.joints[i] + 1) + ": min " + echo_number(lo[i]) +
-                             " is greater than max " + echo_number(hi[i]));
-        }
-      }
-      options.torque_min = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(nt));
-      options.torque_max = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(nt));
-    } else if (limit->node.IsSequence()) {
-      const std::vector<double> v = r.numbers(*limit, nt, joints_why, AllowedInfinity::Positive);
-      const std::vector<Item> items = r.list(*limit, "");
-      for (std::size_t i = 0; i < nt; ++i) {
-        if (v[i] < 0) r.fail(items[i], "a symmetric limit must be >= 0, got " + echo_number(v[i]));
-      }
-      options.torque_max = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(nt));
-      options.torque_min = -options.torque_max;
     } else {
-      r.fail(*limit, "expected {min: [...], max: [...]}, a list of symmetric limits, or none; got " +
-                         yaml::describe(limit->node));
+      options.torque_min = Eigen::Map<const Eigen::VectorXd>(bounds.min.data(), static_cast<Eigen::Index>(nt));
+      options.torque_max = Eigen::Map<const Eigen::VectorXd>(bounds.max.data(), static_cast<Eigen::Index>(nt));
     }
   }
 }
@@ -208,37 +190,16 @@ void read_human(Reader& r, const Item& item, const ForceTask& task, Cooperation&
   const std::vector<double> force = r.numbers(r.require(item, "force", "N, per task component"), m, why);
   state.human_force = Eigen::Map<const Eigen::VectorXd>(force.data(), static_cast<Eigen::Index>(m));
   const Item limit = r.require(item, "limit", "bound on |human force| per component, {min: [...], max: [...]} or none");
-  if (yaml::is_word(limit, "none")) {
-    state.human_min.setConstant(static_cast<Eigen::Index>(m), -kInf);
-    state.human_max.setConstant(static_cast<Eigen::Index>(m), kInf);
-  } else if (limit.node.IsMap()) {
-    r.check_keys(limit, {"min", "max"});
-    const std::vector<double> lo =
-        r.numbers(r.require(limit, "min", "N per component; -.inf for none"), m, why, AllowedInfinity::Negative);
-    const std::vector<double> hi =
-        r.numbers(r.require(limit, "max", "N per component; .inf for none"), m, why, AllowedInfinity::Positive);
-    for (std::size_t i = 0; i < m; ++i) {
-      if (lo[i] > hi[i]) {
-        r.fail(limit, std::string(to_string(task.components[i])) + ": min " + echo_number(lo[i]) +
-                          " is greater than max " + echo_number(hi[i]));
-      }
-    }
-    state.human_min = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(m));
-    state.human_max = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(m));
-  } else if (limit.node.IsSequence()) {
-    const std::vector<double> v = r.numbers(limit, m, why, AllowedInfinity::Positive);
-    const std::vector<Item> items = r.list(limit, "");
-    for (std::size_t i = 0; i < m; ++i) {
-      if (v[i] < 0) {
-        r.fail(items[i], "a symmetric limit must be >= 0, got " + echo_number(v[i]) + " (use {min: [...], max: [...]})");
-      }
-    }
-    state.human_max = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(m));
-    state.human_min = -state.human_max;
-  } else {
-    r.fail(limit, "expected a list of symmetric limits, {min: [...], max: [...]} or none; got " +
-                      yaml::describe(limit.node));
-  }
+  yaml::LimitItem value(r, limit, "expected a list of symmetric limits, {min: [...], max: [...]} or none; got ");
+  limits::Spec spec;
+  spec.size = m;
+  for (Component c : task.components) spec.labels.emplace_back(to_string(c));
+  spec.why = why;
+  spec.side_unit = "N per component";
+  spec.negative_hint = " (use {min: [...], max: [...]})";
+  const limits::Bounds bounds = limits::read(value, spec);
+  state.human_min = Eigen::Map<const Eigen::VectorXd>(bounds.min.data(), static_cast<Eigen::Index>(m));
+  state.human_max = Eigen::Map<const Eigen::VectorXd>(bounds.max.data(), static_cast<Eigen::Index>(m));
 }
 
 }  // namespace ftforce::sections

@@ -7,6 +7,7 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <sstream>
 
@@ -276,5 +277,36 @@ std::vector<double> Reader::numbers(const Item& item, std::size_t size, const st
   for (const Item& element : items) out.push_back(number(element, allowed));
   return out;
 }
+
+// ---- limits -----------------------------------------------------------------------------------
+
+limits::Shape LimitItem::shape() {
+  const YAML::Node& node = item_.node;
+  if (is_word(item_, "none")) return limits::Shape::NoneWord;
+  if (node.IsScalar()) return limits::Shape::Number;  // or not: number() says so
+  if (node.IsSequence()) return limits::Shape::List;
+  if (node.IsMap()) return limits::Shape::Map;
+  return limits::Shape::Other;
+}
+
+void LimitItem::check_sides() { reader_.check_keys(item_, {"min", "max"}); }
+
+std::unique_ptr<limits::Value> LimitItem::side(bool max, const std::string& hint) {
+  return std::make_unique<LimitItem>(reader_, reader_.require(item_, max ? "max" : "min", hint), expected_);
+}
+
+double LimitItem::number(AllowedInfinity allowed) { return reader_.number(item_, allowed); }
+
+std::vector<double> LimitItem::numbers(std::size_t size, const std::string& why, AllowedInfinity allowed) {
+  return reader_.numbers(item_, size, why, allowed);
+}
+
+void LimitItem::fail(const std::string& problem) { reader_.fail(item_, problem); }
+
+void LimitItem::fail_entry(std::size_t index, const std::string& problem) {
+  reader_.fail(reader_.list(item_, "").at(index), problem);
+}
+
+void LimitItem::fail_shape() { reader_.fail(item_, expected_ + describe(item_.node)); }
 
 }  // namespace ftforce::yaml

@@ -8,6 +8,7 @@
 // Room: scenario reader (I/O layer, setup). May touch yaml-cpp, number, text, suggest.
 #pragma once
 
+#include "ftforce/limits.hpp"
 #include "ftforce/number.hpp"
 #include "ftforce/scenario.hpp"
 
@@ -83,6 +84,27 @@ class Reader {
  private:
   std::string source_;
   Scenario::Largest largest_;
+};
+
+/// A limit written in YAML, as limits::read asks for it. `expected` begins the message for a
+/// shape this place does not take ("expected ..., got "); describe() ends it.
+class LimitItem final : public limits::Value {
+ public:
+  LimitItem(Reader& reader, Item item, std::string expected)
+      : reader_(reader), item_(std::move(item)), expected_(std::move(expected)) {}
+  limits::Shape shape() override;
+  void check_sides() override;
+  std::unique_ptr<limits::Value> side(bool max, const std::string& hint) override;
+  double number(AllowedInfinity allowed) override;
+  std::vector<double> numbers(std::size_t size, const std::string& why, AllowedInfinity allowed) override;
+  [[noreturn]] void fail(const std::string& problem) override;
+  [[noreturn]] void fail_entry(std::size_t index, const std::string& problem) override;
+  [[noreturn]] void fail_shape() override;
+
+ private:
+  Reader& reader_;
+  Item item_;
+  std::string expected_;
 };
 
 }  // namespace ftforce::yaml

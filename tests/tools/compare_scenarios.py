@@ -40,6 +40,15 @@ WORDS = ["robot", "angle_unit", "q", "task", "frame", "components", "joints", "w
          "null_stiffness", "null_damping", "min", "max", "up_to", "urdf", "base", "tip", "name", "convention",
          "a", "alpha", "d", "theta", "offset", "q_min", "q_max", "mass", "com"]
 
+# Values for a limit (human.limit, manipulator.torque_limit, an inline joint's torque_limit).
+LIMITS = ["none", "'none'", "30", "-30", ".inf", "-.inf", ".nan", "[20, 20, 20]", "[20, -5, 20]", "[20, .inf, 20]",
+          "[20, -.inf, 20]", "[20, 20]", "[20, 20, 20, 20, 20, 20]", "{min: [-20, -20, -20], max: [20, 20, 20]}",
+          "{min: [-20, 30, -20], max: [20, 20, 20]}", "{min: -20, max: 20}", "{min: [-20, -20, -20]}",
+          "{max: [20, 20, 20]}", "{min: [.inf, 0, 0], max: [1, 1, 1]}", "{min: [-1, -1, -1], max: [-.inf, 1, 1]}",
+          "{min: [-1, -1, -1], max: [1, 1, 1], mid: 0}", "{min: 5, max: 1}", "{min: -5, max: .inf}",
+          "{min: [-1, -1, -1, -1, -1, -1], max: [1, 1, 1, 1, 1, 1]}", "[]", "{}", "~", "''", "[[1]]", "{min: x, max: 1}",
+          "[20, '5', 20]", "{min: .nan, max: 1}", "1e999", "[1e999, 1, 1]"]
+
 KEY_LINE = re.compile(r"^(\s*(?:- )?)([A-Za-z_][A-Za-z_0-9]*)(:\s*)(.*)$")
 
 
@@ -62,7 +71,7 @@ def mutate(text, rng):
     lines = text.split("\n")
     content = [i for i, line in enumerate(lines) if line.strip() and not line.lstrip().startswith("#")]
     keyed = [i for i in content if KEY_LINE.match(lines[i])]
-    kind = rng.randrange(22)
+    kind = rng.randrange(24)
     i = rng.choice(content) if content else 0
     if kind == 0:                                   # drop a line
         del lines[i]
@@ -118,6 +127,15 @@ def mutate(text, rng):
                                  "simulation: {fault: {joints: [2]}}", "prefer: robot", "strategies: [optimal]"]))
     elif kind == 20:                                # huge numbers
         return re.sub(r"(?<![\w.])(\d+)(?![\w.])", lambda mm: mm.group(1) + "e200" if rng.random() < 0.3 else mm.group(1), text)
+    elif kind in (21, 22):                          # a limit's value
+        limited = [k for k in content if re.search(r"\blimit: |\btorque_limit: ", lines[k])]
+        if limited:
+            k = rng.choice(limited)
+            m = re.search(r"(\b(?:torque_)?limit: )(\{[^{}]*\}|\[[^\[\]]*\]|[^,}\s]+)", lines[k])
+            if m:
+                lines[k] = lines[k][: m.start(2)] + rng.choice(LIMITS) + lines[k][m.end(2):]
+        else:
+            lines.insert(i, "  torque_limit: " + rng.choice(LIMITS))
     else:                                           # two mutations
         return mutate(mutate(text, rng), rng)
     return "\n".join(lines)

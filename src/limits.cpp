@@ -1,0 +1,78 @@
+// limits.cpp — the grammar of limits (see ftforce/limits.hpp).
+#include "ftforce/limits.hpp"
+
+#include <limits>
+#include <stdexcept>
+
+namespace ftforce::limits {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string greater(double min, double max) {
+  return "min " + echo_number(min) + " is greater than max " + echo_number(max);
+}
+
+std::string negative(double limit) { return "a symmetric limit must be >= 0, got " + echo_number(limit); }
+
+}  // namespace
+
+Bounds read(Value& value, const Spec& spec) {
+  Bounds out;
+  const Shape shape = value.shape();
+  const std::string min_hint = spec.side_unit + "; -.inf for none";
+  const std::string max_hint = spec.side_unit + "; .inf for none";
+  if (spec.single) {
+    if (shape == Shape::Map) {
+      value.check_sides();
+      const double lo = value.side(false, min_hint)->number(AllowedInfinity::Negative);
+      const double hi = value.side(true, max_hint)->number(AllowedInfinity::Positive);
+      if (lo > hi) value.fail(greater(lo, hi));
+      out.min = {lo};
+      out.max = {hi};
+      return out;
+    }
+    if (shape == Shape::List || shape == Shape::Other) value.fail_shape();
+    // A number; the word none is not one here, and the front end says so.
+    const double limit = value.number(AllowedInfinity::Positive);
+    if (limit < 0) value.fail(negative(limit));
+    out.min = {-limit};
+    out.max = {limit};
+    return out;
+  }
+  const std::size_t n = spec.size;
+  switch (shape) {
+    case Shape::NoneWord:
+      out.none = true;
+      out.min.assign(n, -kInf);
+      out.max.assign(n, kInf);
+      return out;
+    case Shape::Map: {
+      value.check_sides();
+      out.min = value.side(false, min_hint)->numbers(n, spec.why, AllowedInfinity::Negative);
+      out.max = value.side(true, max_hint)->numbers(n, spec.why, AllowedInfinity::Positive);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (out.min[i] > out.max[i]) {
+          value.fail((i < spec.labels.size() ? spec.labels[i] + ": " : std::string()) + greater(out.min[i], out.max[i]));
+        }
+      }
+      return out;
+    }
+    case Shape::List: {
+      out.max = value.numbers(n, spec.why, AllowedInfinity::Positive);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (out.max[i] < 0) value.fail_entry(i, negative(out.max[i]) + spec.negative_hint);
+      }
+      out.min.resize(n);
+      for (std::size_t i = 0; i < n; ++i) out.min[i] = -out.max[i];
+      return out;
+    }
+    case Shape::Number:
+    case Shape::Other:
+      break;
+  }
+  value.fail_shape();
+  throw std::logic_error("limits::Value::fail_shape returned");  // a front end broke its contract
+}
+
+}  // namespace ftforce::limits
