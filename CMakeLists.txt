@@ -64,6 +64,7 @@ set(FTFORCE_WARNINGS -Wall -Wextra -Wpedantic)
 # --- the library -----------------------------------------------------------------------
 add_library(ftforce
   src/chain.cpp
+  src/dh_table.cpp
   src/robots.cpp
   src/kinematics.cpp
   src/task_fault.cpp

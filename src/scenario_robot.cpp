@@ -1,16 +1,19 @@
 // scenario_robot.cpp — the sections that make the robot model: `angle_unit` (the unit of the
 // file's angles) and `robot` (a built-in name, a URDF file, or an inline DH table).
-// Room: scenario reader. May touch robots, urdf, bundled, chain.
+// Room: scenario reader. May touch robots, urdf, bundled, chain, dh_table.
 #include "scenario_sections.hpp"
 
+#include "ftforce/dh_table.hpp"
 #include "ftforce/robots.hpp"
 #include "ftforce/urdf.hpp"
 #include "suggest.hpp"
 #include "text.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <string_view>
 
 namespace ftforce::sections {
 namespace {
@@ -63,71 +66,53 @@ Robot urdf_robot(const Reader& r, const Item& item, const std::string& base_dir)
   }
 }
 
-Joint inline_joint(Reader& r, const Item& item, DhConvention convention, const Units& units) {
-  r.expect_map(item, "a map such as {type: revolute, a: 0.5, alpha: 0, d: 0.05}");
-  r.check_keys(item, {"type", "name", "a", "alpha", "d", "theta", "offset", "q_min", "q_max", "torque_limit",
-                      "mass", "com"});
-  const std::string type =
-      r.word(r.require(item, "type", "revolute or prismatic"), "joint type", {"revolute", "prismatic"});
-  DhRow row;
-  row.type = type == "revolute" ? JointType::Revolute : JointType::Prismatic;
-  const bool revolute = row.type == JointType::Revolute;
-  const std::string a_hint = convention == DhConvention::Standard ? "m, a_i" : "m, a_{i-1} (modified DH)";
-  const std::string alpha_hint =
-      (convention == DhConvention::Standard ? "alpha_i in " : "alpha_{i-1} (modified DH) in ") + units.angle_name;
-  row.a = r.number(r.require(item, "a", a_hint));
-  row.alpha = r.number(r.require(item, "alpha", alpha_hint)) * units.angle_factor;
-  if (revolute) {
-    if (std::optional<Item> theta = r.find(item, "theta")) {
-      r.fail(*theta, "a revolute joint's theta is its variable q; use 'offset' for a constant angle");
-    }
-    row.d = r.number(r.require(item, "d", "m"));
-  } else {
-    if (std::optional<Item> d = r.find(item, "d")) {
-      r.fail(*d, "a prismatic joint's d is its variable q; use 'offset' for a constant length");
-    }
-    row.theta = r.number(r.require(item, "theta", "the fixed angle of a prismatic joint, in " + units.angle_name)) *
-                units.angle_factor;
+// An inline joint row, as the DH table's checks ask for it (ftforce/dh_table.hpp).
+class JointRow final : public dh_table::Row {
+ public:
+  JointRow(Reader& r, Item item) : r_(r), item_(std::move(item)) {
+    r_.expect_map(item_, "a map such as {type: revolute, a: 0.5, alpha: 0, d: 0.05}");
+    r_.check_keys(item_, dh_table::row_keys());
   }
-  const double q_factor = revolute ? units.angle_factor : 1.0;
-  if (std::optional<Item> offset = r.find(item, "offset")) row.offset = r.number(*offset) * q_factor;
+  bool has(std::string_view key) override { return r_.find(item_, std::string(key)).has_value(); }
+  JointType type() override {
+    const Item type = r_.require(item_, "type", "revolute or prismatic");
+    return r_.word(type, "joint type", {"revolute", "prismatic"}) == "revolute" ? JointType::Revolute
+                                                                               : JointType::Prismatic;
+  }
+  double number(std::string_view key, const std::string& hint, AllowedInfinity allowed) override {
+    return r_.number(r_.require(item_, std::string(key), hint), allowed);
+  }
+  std::string name(std::string_view key) override { return r_.text(at(key), "a joint name"); }
+  Eigen::Vector3d vector3(std::string_view key, const std::string& why) override {
+    const std::vector<double> v = r_.numbers(at(key), 3, why);
+    return Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  std::unique_ptr<limits::Value> limit(std::string_view key) override {
+    return std::make_unique<yaml::LimitItem>(r_, at(key),
+                                             "expected a number (symmetric limit) or {min: ..., max: ...}, got ");
+  }
+  [[noreturn]] void fail(std::string_view key, const std::string& problem) override { r_.fail(at(key), problem); }
+  [[noreturn]] void fail_row(const std::string& problem) override { r_.fail(item_, problem); }
 
-  Joint joint = dh_joint(convention, row);
-  if (std::optional<Item> name = r.find(item, "name")) joint.name = r.text(*name, "a joint name");
-  if (std::optional<Item> q_min = r.find(item, "q_min")) {
-    joint.q_min = r.number(*q_min, AllowedInfinity::Negative) * q_factor;
-  }
-  if (std::optional<Item> q_max = r.find(item, "q_max")) {
-    joint.q_max = r.number(*q_max, AllowedInfinity::Positive) * q_factor;
-  }
-  if (joint.q_min > joint.q_max) {
-    r.fail(item, "q_min " + echo_number(joint.q_min / q_factor) + " is greater than q_max " +
-                     echo_number(joint.q_max / q_factor));
-  }
-  if (std::optional<Item> limit = r.find(item, "torque_limit")) {
-    yaml::LimitItem value(r, *limit, "expected a number (symmetric limit) or {min: ..., max: ...}, got ");
-    limits::Spec spec;
-    spec.single = true;
-    spec.side_unit = "N m";
-    const limits::Bounds bounds = limits::read(value, spec);
-    joint.torque_min = bounds.min[0];
-    joint.torque_max = bounds.max[0];
-  }
-  std::optional<Item> mass = r.find(item, "mass");
-  std::optional<Item> com = r.find(item, "com");
-  if (com && !mass) r.fail(*com, "a centre of mass needs the link's mass (add 'mass')");
-  if (mass) {
-    Inertial inertial;
-    inertial.mass = r.number(*mass);
-    if (inertial.mass < 0) r.fail(*mass, "must be >= 0 kg, got " + echo_number(inertial.mass));
-    if (com) {
-      const std::vector<double> c = r.numbers(*com, 3, "x, y, z in m in the link frame");
-      inertial.com = Eigen::Vector3d(c[0], c[1], c[2]);
-    }
-    joint.inertial = inertial;
-  }
-  return joint;
-}
+ private:
+  Item at(std::string_view key) const { return *r_.find(item_, std::string(key)); }
+  Reader& r_;
+  Item item_;
+};
+
+// The `joints` list of an inline table.
+class JointTable final : public dh_table::Table {
+ public:
+  JointTable(Reader& r, Item item) : r_(r), item_(std::move(item)), rows_(r.list(item_, "a list of joints (one DH row each)")) {}
+  std::size_t size() override { return rows_.size(); }
+  std::unique_ptr<dh_table::Row> row(std::size_t i) override { return std::make_unique<JointRow>(r_, rows_[i]); }
+  [[noreturn]] void fail(const std::string& problem) override { r_.fail(item_, problem); }
+
+ private:
+  Reader& r_;
+  Item item_;
+  std::vector<Item> rows_;
+};
 
 Robot inline_robot(Reader& r, const Item& item, const Units& units) {
   r.check_keys(item, {"name", "convention", "joints"});
@@ -136,38 +121,13 @@ Robot inline_robot(Reader& r, const Item& item, const Units& units) {
   const std::string convention_text =
       r.word(r.require(item, "convention", "standard or modified"), "DH convention", {"standard", "modified"});
   const DhConvention convention = convention_text == "standard" ? DhConvention::Standard : DhConvention::Modified;
-  const Item joints_item = r.require(item, "joints", "one DH row per joint");
-  const std::vector<Item> rows = r.list(joints_item, "a list of joints (one DH row each)");
-  if (rows.empty()) r.fail(joints_item, "the list is empty: a robot needs at least one joint");
-  if (rows.size() > static_cast<std::size_t>(kMaxDof)) {
-    r.fail(joints_item, "has " + std::to_string(rows.size()) + " joints; at most " + std::to_string(kMaxDof) +
-                            " are supported");
-  }
-  std::vector<Joint> joints;
-  int with_mass = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    Joint joint = inline_joint(r, rows[i], convention, units);
-    if (joint.name.empty()) joint.name = "joint" + std::to_string(i + 1);
-    for (std::size_t k = 0; k < joints.size(); ++k) {
-      if (joints[k].name == joint.name) {
-        r.fail(rows[i], "joint name " + in_quotes(joint.name) + " is already used by joint " + std::to_string(k + 1));
-      }
-    }
-    with_mass += joint.inertial ? 1 : 0;
-    joints.push_back(std::move(joint));
-  }
-  if (with_mass != 0 && with_mass != static_cast<int>(joints.size())) {
-    for (std::size_t i = 0; i < joints.size(); ++i) {
-      if (!joints[i].inertial) {
-        r.fail(rows[i], "joint " + std::to_string(i + 1) +
-                            " has no mass while others have one; give every link a mass (0 for massless) or none");
-      }
-    }
-  }
+  JointTable table(r, r.require(item, "joints", "one DH row per joint"));
   try {
     Robot out{.source = {},
-              .chain = Chain(name, std::move(joints), Transform::Identity(), Transform::Identity(),
-                             "inline " + convention_text + " DH table, " + r.source()),
+              .chain = dh_table::read_table(table, convention,
+                                            dh_table::AngleUnit{.factor = units.angle_factor, .name = units.angle_name},
+                                            name, Transform::Identity(), Transform::Identity(),
+                                            "inline " + convention_text + " DH table, " + r.source()),
               .warnings = {}};
     out.source.kind = RobotSource::Kind::Inline;
     out.source.name = name;

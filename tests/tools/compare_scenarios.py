@@ -49,6 +49,12 @@ LIMITS = ["none", "'none'", "30", "-30", ".inf", "-.inf", ".nan", "[20, 20, 20]"
           "{min: [-1, -1, -1, -1, -1, -1], max: [1, 1, 1, 1, 1, 1]}", "[]", "{}", "~", "''", "[[1]]", "{min: x, max: 1}",
           "[20, '5', 20]", "{min: .nan, max: 1}", "1e999", "[1e999, 1, 1]"]
 
+# Entries for a flow map such as an inline joint row {type: revolute, a: 0.5, ...}.
+FLOW_ENTRIES = ["theta: 0", "d: 0.1", "mass: -1", "mass: 0", "com: [0, 0]", "com: [0, 0, 0]", "q_min: 200",
+                "q_max: -200", "type: prismatic", "type: hinge", "name: joint1", "name: ''", "offset: .inf",
+                "torque_limit: -3", "torque_limit: {min: 3, max: -3}", "torque_limit: none", "alpha: x",
+                "a: 1e200", "zzzzzz: 1", "type: revolute", "name: elbow", "q_min: -.inf", "q_max: .inf"]
+
 KEY_LINE = re.compile(r"^(\s*(?:- )?)([A-Za-z_][A-Za-z_0-9]*)(:\s*)(.*)$")
 
 
@@ -71,7 +77,7 @@ def mutate(text, rng):
     lines = text.split("\n")
     content = [i for i, line in enumerate(lines) if line.strip() and not line.lstrip().startswith("#")]
     keyed = [i for i in content if KEY_LINE.match(lines[i])]
-    kind = rng.randrange(24)
+    kind = rng.randrange(26)
     i = rng.choice(content) if content else 0
     if kind == 0:                                   # drop a line
         del lines[i]
@@ -136,14 +142,24 @@ def mutate(text, rng):
                 lines[k] = lines[k][: m.start(2)] + rng.choice(LIMITS) + lines[k][m.end(2):]
         else:
             lines.insert(i, "  torque_limit: " + rng.choice(LIMITS))
+    elif kind in (23, 24):                          # an entry of a flow map added, or one dropped
+        flows = [k for k in content if re.search(r"\{[^{}]*:[^{}]*\}", lines[k])]
+        if flows:
+            k = rng.choice(flows)
+            if rng.random() < 0.7:
+                lines[k] = re.sub(r"\}", ", " + rng.choice(FLOW_ENTRIES) + "}", lines[k], count=1)
+            else:
+                lines[k] = re.sub(r"\{\s*[A-Za-z_]+: [^,{}]+,\s*", "{", lines[k], count=1)
     else:                                           # two mutations
         return mutate(mutate(text, rng), rng)
     return "\n".join(lines)
 
 
 def run(cli, args, cwd):
+    # Both read the bundled robots of this tree, so that messages naming a bundled file agree.
+    env = dict(os.environ, FTFORCE_ROBOTS_DIR=str(ROOT / "robots"))
     try:
-        p = subprocess.run([cli] + args, cwd=cwd, capture_output=True, timeout=120)
+        p = subprocess.run([cli] + args, cwd=cwd, env=env, capture_output=True, timeout=120)
         return p.returncode, p.stdout, p.stderr
     except subprocess.TimeoutExpired:
         return "timeout", b"", b""
