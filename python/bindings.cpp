@@ -768,7 +768,7 @@ py::object fault_table(const Scenario& scenario, py::object up_to) {
       value_error("up_to: expected None or a whole number");
     }
     try {
-      copy.faults = analysis::fault_sets_up_to(copy.task.joints, k);
+      copy.faults = fault_sets_up_to(copy.task.joints, k);
     } catch (const std::invalid_argument& e) {
       value_error(std::string("--up-to: ") + e.what());  // the CLI's message
     }

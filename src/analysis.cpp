@@ -179,20 +179,6 @@ void rank_faults(report::Report& report) {
   report.summary = summarise(report);
 }
 
-std::vector<FaultSet> fault_sets_up_to(const std::vector<int>& task_joints, int k) {
-  const int nt = static_cast<int>(task_joints.size());
-  if (k < 1 || k > nt) {
-    throw std::invalid_argument("up_to " + std::to_string(k) + " is out of range 1.." + std::to_string(nt) +
-                                " (the task has " + std::to_string(nt) + " joint" + (nt == 1 ? "" : "s") + ")");
-  }
-  std::vector<FaultSet> out;
-  for (int size = 1; size <= k; ++size) {
-    const std::vector<FaultSet> part = fault_sets(task_joints, size);
-    out.insert(out.end(), part.begin(), part.end());
-  }
-  return out;
-}
-
 // ---- poses ----------------------------------------------------------------------------------------
 
 std::size_t grid_size(const Chain& chain, const std::vector<GridAxis>& axes) {

@@ -4,6 +4,7 @@
 // Room: scenario reader. May touch fault, solver options.
 #include "scenario_sections.hpp"
 
+#include "suggest.hpp"
 #include "text.hpp"
 
 #include <algorithm>
@@ -15,6 +16,12 @@ namespace {
 using detail::in_quotes;
 
 }  // namespace
+
+std::vector<std::string> strategy_words() {
+  std::vector<std::string> out;
+  for (Strategy s : {Strategy::RobotFirst, Strategy::HumanFirst, Strategy::Optimal}) out.emplace_back(to_string(s));
+  return out;
+}
 
 Faults read_faults(Reader& r, const Item& item, const Chain& chain, const ForceTask& task) {
   Faults out;
@@ -37,10 +44,7 @@ Faults read_faults(Reader& r, const Item& item, const Chain& chain, const ForceT
                          std::to_string(nt) + " joint" + (nt == 1 ? "" : "s") + ")");
     }
     out.up_to = static_cast<int>(k);
-    for (int size = 1; size <= out.up_to; ++size) {
-      const std::vector<FaultSet> part = fault_sets(task_joints, size);
-      out.sets.insert(out.sets.end(), part.begin(), part.end());
-    }
+    out.sets = fault_sets_up_to(task_joints, out.up_to);
     return out;
   }
   if (!item.node.IsSequence()) {
@@ -80,10 +84,11 @@ Faults read_faults(Reader& r, const Item& item, const Chain& chain, const ForceT
 std::vector<Strategy> read_strategies(const Reader& r, const std::optional<Item>& item) {
   if (!item) return {Strategy::RobotFirst, Strategy::HumanFirst, Strategy::Optimal};
   std::vector<Strategy> out;
-  const std::vector<Item> items = r.list(*item, "a list of strategies (robot_first, human_first, optimal)");
-  if (items.empty()) r.fail(*item, "the list is empty: name at least one of robot_first, human_first, optimal");
+  const std::vector<std::string> words = strategy_words();
+  const std::vector<Item> items = r.list(*item, "a list of strategies (" + detail::join(words) + ")");
+  if (items.empty()) r.fail(*item, "the list is empty: name at least one of " + detail::join(words));
   for (const Item& element : items) {
-    const std::string name = r.word(element, "strategy", {"robot_first", "human_first", "optimal"});
+    const std::string name = r.word(element, "strategy", words);
     const Strategy strategy = *strategy_from_string(name.c_str());
     if (std::find(out.begin(), out.end(), strategy) != out.end()) {
       r.fail(element, "strategy " + in_quotes(name) + " is named twice");

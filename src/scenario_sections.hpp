@@ -42,6 +42,8 @@ struct Faults {
 
 /// "[1, 2, 3]": 1-based joint numbers for messages.
 [[nodiscard]] std::string joints_text(const std::vector<int>& joints);
+/// The strategies' words (to_string of each Strategy, in order): the one list of messages.
+[[nodiscard]] std::vector<std::string> strategy_words();
 /// A joint given by its 1-based number or its name; returns the 0-based chain index.
 [[nodiscard]] int joint_ref(const Reader& r, const Item& item, const Chain& chain);
 

@@ -119,7 +119,7 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
   }
   if (std::optional<Item> delay = r.find(item, "detection_delay")) out.detection_delay = duration(r, *delay, true);
   if (std::optional<Item> strategy = r.find(item, "strategy")) {
-    const std::string name = r.word(*strategy, "strategy", {"robot_first", "human_first", "optimal"});
+    const std::string name = r.word(*strategy, "strategy", strategy_words());
     out.strategy = *strategy_from_string(name.c_str());
   }
   if (std::optional<Item> human = r.find(item, "human")) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace ftforce {
 
@@ -113,6 +114,20 @@ std::vector<FaultSet> all_fault_sets(const std::vector<int>& joints) {
     sets.insert(sets.end(), part.begin(), part.end());
   }
   return sets;
+}
+
+std::vector<FaultSet> fault_sets_up_to(const std::vector<int>& task_joints, int k) {
+  const int nt = static_cast<int>(task_joints.size());
+  if (k < 1 || k > nt) {
+    throw std::invalid_argument("up_to " + std::to_string(k) + " is out of range 1.." + std::to_string(nt) +
+                                " (the task has " + std::to_string(nt) + " joint" + (nt == 1 ? "" : "s") + ")");
+  }
+  std::vector<FaultSet> out;
+  for (int size = 1; size <= k; ++size) {
+    const std::vector<FaultSet> part = fault_sets(task_joints, size);
+    out.insert(out.end(), part.begin(), part.end());
+  }
+  return out;
 }
 
 }  // namespace ftforce

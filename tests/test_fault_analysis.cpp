@@ -240,8 +240,8 @@ TEST(FaultSets, UpToKIsEverySetBySizeThenLexicographic) {
       EXPECT_NE(std::string(e.what()).find("faults"), std::string::npos) << e.what();
     }
   }
-  EXPECT_THROW((void)analysis::fault_sets_up_to({0, 1, 2}, 4), std::invalid_argument);
-  EXPECT_THROW((void)analysis::fault_sets_up_to({0, 1, 2}, 0), std::invalid_argument);
+  EXPECT_THROW((void)fault_sets_up_to({0, 1, 2}, 4), std::invalid_argument);
+  EXPECT_THROW((void)fault_sets_up_to({0, 1, 2}, 0), std::invalid_argument);
 }
 
 // ---- the ranking and the summary ------------------------------------------------------------------
@@ -352,7 +352,7 @@ TEST(FaultsCli, RandomTablesSummaryMatchesAPlainLoop) {
                .warnings = {},
                .largest = {},
                .simulation = {}};
-    s.faults = analysis::fault_sets_up_to(s.task.joints, std::min<int>(2, static_cast<int>(s.task.joints.size())));
+    s.faults = fault_sets_up_to(s.task.joints, std::min<int>(2, static_cast<int>(s.task.joints.size())));
     s.strategies = {Strategy::RobotFirst, Strategy::HumanFirst, Strategy::Optimal};
     if (test::detail::chance(rng, 0.5)) s.strategies = {Strategy::HumanFirst, Strategy::RobotFirst};
     report::Report r = analysis::run(s);
@@ -523,7 +523,7 @@ TEST(Sweep, PerPoseForcesEqualTheFaultTableRunWithThem) {
 TEST(Sweep, RowsDoNotDependOnThePosesSolvedBefore) {
   Scenario s = load_scenario_file(kExamples + "/panda_wrench.yaml");
   s.all_single_faults = false;
-  s.faults = analysis::fault_sets_up_to(s.task.joints, 1);
+  s.faults = fault_sets_up_to(s.task.joints, 1);
   const analysis::PoseSource poses = sampled_poses(s.chain, 5, static_cast<std::size_t>(test::cases(1500)));
   for (int threads : {1, 2, 3}) {
     std::size_t checked = 0;

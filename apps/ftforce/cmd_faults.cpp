@@ -44,7 +44,7 @@ void register_faults(CLI::App& app, CommandRunner& run) {
     Scenario scenario = load_scenario_file(options->scenario);
     if (sub->count("--up-to") > 0) {
       try {
-        scenario.faults = analysis::fault_sets_up_to(scenario.task.joints, options->up_to);
+        scenario.faults = fault_sets_up_to(scenario.task.joints, options->up_to);
       } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--up-to: ") + e.what());
       }

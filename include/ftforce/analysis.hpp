@@ -42,10 +42,6 @@ namespace ftforce::analysis {
 /// the joint numbers (lexicographic).
 void rank_faults(report::Report& report);
 
-/// Every set of 1..k locked joints of `task_joints` (0-based), by size, then lexicographic.
-/// Throws std::invalid_argument when k < 1 or k > task_joints.size().
-[[nodiscard]] std::vector<FaultSet> fault_sets_up_to(const std::vector<int>& task_joints, int k);
-
 // ---- poses -----------------------------------------------------------------------------------
 
 /// One axis of a grid: joint (0-based), values from..to inclusive in the scenario's angle

@@ -56,5 +56,9 @@ class FaultSet {
 std::vector<FaultSet> fault_sets(const std::vector<int>& joints, int size);
 /// Every non-empty proper and full subset: sizes 1..n, size by size.
 std::vector<FaultSet> all_fault_sets(const std::vector<int>& joints);
+/// Every set of 1..k locked joints of `task_joints` (0-based), by size, then lexicographic
+/// (a scenario's `faults: {up_to: K}`, `ftforce faults --up-to K`). Throws
+/// std::invalid_argument when k < 1 or k > task_joints.size().
+[[nodiscard]] std::vector<FaultSet> fault_sets_up_to(const std::vector<int>& task_joints, int k);
 
 }  // namespace ftforce
