@@ -76,6 +76,7 @@ add_library(ftforce
   src/scenario.cpp
   src/scenario_analysis.cpp
   src/scenario_robot.cpp
+  src/scenario_schema.cpp
   src/scenario_simulation.cpp
   src/scenario_state.cpp
   src/yaml_reader.cpp

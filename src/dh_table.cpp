@@ -2,6 +2,7 @@
 // ftforce/dh_table.hpp).
 #include "ftforce/dh_table.hpp"
 
+#include "ftforce/scenario_schema.hpp"
 #include "text.hpp"
 
 #include <utility>
@@ -71,8 +72,7 @@ ReadRow read(Row& row, DhConvention convention, const AngleUnit& unit) {
 }  // namespace
 
 const std::vector<std::string>& row_keys() {
-  static const std::vector<std::string> keys = {"type",  "name",  "a",     "alpha",        "d",    "theta",
-                                                "offset", "q_min", "q_max", "torque_limit", "mass", "com"};
+  static const std::vector<std::string> keys = scenario_schema::keys_of("robot.joints[]");
   return keys;
 }
 

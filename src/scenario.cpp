@@ -44,8 +44,7 @@ Scenario read(const std::string& text, const std::string& source, const std::str
     r.fail(root.line, "", "expected a map of keys (robot, q, ...) at the top, got " + yaml::describe(root.node));
   }
   root.line = root.key_line = 0;  // missing top-level keys have no line
-  r.check_keys(root, {"robot", "angle_unit", "q", "task", "manipulator", "human", "faults", "strategies", "prefer",
-                      "gravity", "on_unreachable", "tie_tolerance", "simulation"});
+  sections::check_schema_keys(r, root, "");
 
   // The required keys first, so that a file missing several names the first of them.
   const Item robot_item =

@@ -37,7 +37,7 @@ Robot builtin_robot(const Reader& r, const Item& item) {
 }
 
 Robot urdf_robot(const Reader& r, const Item& item, const std::string& base_dir) {
-  r.check_keys(item, {"urdf", "base", "tip"});
+  check_schema_keys(r, item, "robot", "urdf");
   const Item path_item = *r.find(item, "urdf");
   const std::string path = r.text(path_item, "a URDF file: a path or a bundled file name");
   urdf::Options options;
@@ -71,7 +71,7 @@ class JointRow final : public dh_table::Row {
  public:
   JointRow(Reader& r, Item item) : r_(r), item_(std::move(item)) {
     r_.expect_map(item_, "a map such as {type: revolute, a: 0.5, alpha: 0, d: 0.05}");
-    r_.check_keys(item_, dh_table::row_keys());
+    check_schema_keys(r_, item_, "robot.joints[]");
   }
   bool has(std::string_view key) override { return r_.find(item_, std::string(key)).has_value(); }
   JointType type() override {
@@ -115,7 +115,7 @@ class JointTable final : public dh_table::Table {
 };
 
 Robot inline_robot(Reader& r, const Item& item, const Units& units) {
-  r.check_keys(item, {"name", "convention", "joints"});
+  check_schema_keys(r, item, "robot", "inline");
   std::string name = "inline";
   if (std::optional<Item> n = r.find(item, "name")) name = r.text(*n, "a robot name");
   const std::string convention_text =

@@ -2,7 +2,8 @@
 // file. Each takes the reader, the section's item and what it depends on (the units, the
 // chain, the task) explicitly, and returns its values: no section reads another's state, so
 // the order of the calls in scenario.cpp is the order of the checks and nothing else.
-// Room: scenario reader. The YAML layer is yaml_reader.hpp.
+// Room: scenario reader. The YAML layer is yaml_reader.hpp; the keys of every map are
+// ftforce/scenario_schema.hpp's.
 #pragma once
 
 #include "ftforce/scenario.hpp"
@@ -10,6 +11,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ftforce::sections {
@@ -44,6 +46,9 @@ struct Faults {
 [[nodiscard]] std::string joints_text(const std::vector<int>& joints);
 /// The strategies' words (to_string of each Strategy, in order): the one list of messages.
 [[nodiscard]] std::vector<std::string> strategy_words();
+/// Checks a map's keys against the schema's for `map` (and `form`): ftforce/scenario_schema.hpp,
+/// the one list of what each map of a scenario holds.
+void check_schema_keys(const Reader& r, const Item& item, std::string_view map, std::string_view form = {});
 /// A joint given by its 1-based number or its name; returns the 0-based chain index.
 [[nodiscard]] int joint_ref(const Reader& r, const Item& item, const Chain& chain);
 

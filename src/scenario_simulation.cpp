@@ -33,8 +33,7 @@ sim::Softness read_softness(Reader& r, const Item& map, sim::Softness out) {
 
 sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, const ForceTask& task) {
   r.expect_map(item, "a map (duration, timestep, gravity, hold, fault, detection_delay, strategy, human, controller)");
-  r.check_keys(item, {"duration", "timestep", "gravity", "hold", "fault", "detection_delay", "strategy", "human",
-                      "controller"});
+  check_schema_keys(r, item, "simulation");
   sim::Settings out;
   if (std::optional<Item> d = r.find(item, "duration")) out.duration = duration(r, *d, false);
   if (std::optional<Item> dt = r.find(item, "timestep")) {
@@ -49,7 +48,7 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
   }
   if (std::optional<Item> hold = r.find(item, "hold")) {
     r.expect_map(*hold, "a map such as {type: point, stiffness: 1.0e5, damping: 1.0e3}");
-    r.check_keys(*hold, {"type", "stiffness", "damping", "normal", "friction"});
+    check_schema_keys(r, *hold, "simulation.hold");
     const std::string type =
         r.word(r.require(*hold, "type", "point, weld or wall"), "hold type", {"point", "weld", "wall"});
     out.hold.type = type == "point" ? sim::HoldType::Point : type == "weld" ? sim::HoldType::Weld : sim::HoldType::Wall;
@@ -82,7 +81,7 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
   }
   const Item fault = r.require(item, "fault", "{joints: [2], at: 0.5, kind: task_torque_loss}");
   r.expect_map(fault, "a map such as {joints: [2], at: 0.5, kind: task_torque_loss}");
-  r.check_keys(fault, {"joints", "at", "kind", "brake"});
+  check_schema_keys(r, fault, "simulation.fault");
   const Item joints = r.require(fault, "joints", "the failing joints, e.g. [2]");
   const std::vector<Item> entries = r.list(joints, "a list of joints, e.g. [2]");
   if (entries.empty()) r.fail(joints, "the list is empty: name the failing joint(s)");
@@ -114,7 +113,7 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
   if (std::optional<Item> brake = r.find(fault, "brake")) {
     if (out.fault.kind != sim::FaultKind::Brake) r.fail(*brake, "only kind: brake has a brake");
     r.expect_map(*brake, "a map such as {stiffness: 1.0e5, damping: 1.0e3}");
-    r.check_keys(*brake, {"stiffness", "damping"});
+    check_schema_keys(r, *brake, "simulation.fault.brake");
     out.fault.brake = read_softness(r, *brake, out.fault.brake);
   }
   if (std::optional<Item> delay = r.find(item, "detection_delay")) out.detection_delay = duration(r, *delay, true);
@@ -124,7 +123,7 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
   }
   if (std::optional<Item> human = r.find(item, "human")) {
     r.expect_map(*human, "a map such as {reaction_time: 0.2, time_constant: 0.1}");
-    r.check_keys(*human, {"reaction_time", "time_constant"});
+    check_schema_keys(r, *human, "simulation.human");
     if (std::optional<Item> reaction = r.find(*human, "reaction_time")) {
       out.human.reaction_time = duration(r, *reaction, true);
     }
@@ -132,7 +131,7 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
   }
   if (std::optional<Item> controller = r.find(item, "controller")) {
     r.expect_map(*controller, "a map such as {gravity_compensation: true, ramp: 0.0}");
-    r.check_keys(*controller, {"gravity_compensation", "ramp", "rate", "null_space", "null_stiffness", "null_damping"});
+    check_schema_keys(r, *controller, "simulation.controller");
     if (std::optional<Item> g = r.find(*controller, "gravity_compensation")) {
       out.controller.gravity_compensation = r.boolean(*g);
     }

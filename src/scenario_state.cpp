@@ -4,6 +4,7 @@
 // Room: scenario reader. May touch chain, task, solver options, limits.
 #include "scenario_sections.hpp"
 
+#include "ftforce/scenario_schema.hpp"
 #include "suggest.hpp"
 #include "text.hpp"
 
@@ -21,6 +22,10 @@ std::string components_why(const ForceTask& task) {
 }
 
 }  // namespace
+
+void check_schema_keys(const Reader& r, const Item& item, std::string_view map, std::string_view form) {
+  r.check_keys(item, scenario_schema::keys_of(map, form));
+}
 
 std::string joints_text(const std::vector<int>& joints) {
   std::vector<std::string> numbers;
@@ -88,7 +93,7 @@ ForceTask read_task(Reader& r, const std::optional<Item>& item, const Chain& cha
   task.joints.clear();
   if (item) {
     r.expect_map(*item, "a map with frame, components, joints, weights");
-    r.check_keys(*item, {"frame", "components", "joints", "weights"});
+    check_schema_keys(r, *item, "task");
     if (std::optional<Item> frame = r.find(*item, "frame")) {
       task.frame = r.word(*frame, "frame", {"tool", "base"}) == "tool" ? Frame::Tool : Frame::Base;
     }
@@ -144,7 +149,7 @@ ForceTask read_task(Reader& r, const std::optional<Item>& item, const Chain& cha
 
 void read_manipulator(Reader& r, const Item& item, const ForceTask& task, Cooperation& state, SolverOptions& options) {
   r.expect_map(item, "a map with force or torque (and optionally torque_limit)");
-  r.check_keys(item, {"force", "torque", "torque_limit"});
+  check_schema_keys(r, item, "manipulator");
   const std::size_t m = task.components.size();
   const std::size_t nt = task.joints.size();
   std::optional<Item> force = r.find(item, "force");
@@ -184,7 +189,7 @@ void read_manipulator(Reader& r, const Item& item, const ForceTask& task, Cooper
 
 void read_human(Reader& r, const Item& item, const ForceTask& task, Cooperation& state) {
   r.expect_map(item, "a map with force and limit");
-  r.check_keys(item, {"force", "limit"});
+  check_schema_keys(r, item, "human");
   const std::size_t m = task.components.size();
   const std::string why = components_why(task);
   const std::vector<double> force = r.numbers(r.require(item, "force", "N, per task component"), m, why);

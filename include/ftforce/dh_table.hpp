@@ -3,7 +3,8 @@
 // checks with their messages (a revolute joint's theta is its variable, masses on every link
 // or none, ...). The front end only reads its values; so a table is accepted or refused, with
 // the same problem text, wherever it is written.
-// Room: I/O layer (setup); may allocate and throw. Depends on chain, limits, number.
+// Room: I/O layer (setup); may allocate and throw. Depends on chain, limits, number,
+// scenario_schema (the row's keys).
 #pragma once
 
 #include "ftforce/chain.hpp"
@@ -17,8 +18,8 @@
 
 namespace ftforce::dh_table {
 
-/// The keys of a row, in the order of the docs' table (docs/scenario-format.md, "Inline DH
-/// table"); unknown keys are the front end's error.
+/// The keys of a row, in order: the scenario schema's `robot.joints[]` (scenario_schema.hpp,
+/// docs/scenario-format.md, "Inline DH table"); unknown keys are the front end's error.
 [[nodiscard]] const std::vector<std::string>& row_keys();
 
 /// The unit the table's angles are written in: alpha, theta, a revolute joint's offset and
