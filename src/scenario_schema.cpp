@@ -36,7 +36,9 @@ const std::vector<Key>& all_keys() {
    "error"},
   {"", "on_unreachable", "`warn` \\| `error`", "no", "`warn`",
    "what to do when the arm cannot make `manipulator.force` at this pose (`task_force_residual`, below, above 1e-6 "
-   "of \\|F\\|): a warning, or an error at `manipulator.force` (as `--strict`)"},
+   "of \\|F\\|): a warning, or an error at `manipulator.force` (as `--strict`). Applied by the library "
+   "(`analysis::run`, `analysis::before_fault`, `analysis::sweep`), so `solve`, `faults`, `sweep` (per pose: the "
+   "status `force_unreachable`) and Python (`solve_scenario`, `fault_table`, `sweep`) behave alike"},
   {"", "tie_tolerance", "number >= 0, finite", "no", "`1e-7`",
    "(optimal only) final jumps within `tie_tolerance * (1 + \\|F\\| + \\|dF0\\|)` of the least count as equally "
    "small, so `prefer` decides among them (docs/architecture.md); `0`: exact ties only"},

@@ -43,7 +43,7 @@ from ._core import (  # noqa: F401  (re-exported API)
 __all__ = [
     "MAX_DOF", "MAX_TASK", "Chain", "Result", "Scenario", "ScenarioError", "Solver",
     "Status", "__version__", "dh", "load_scenario", "load_urdf", "robot", "robot_names",
-    "solve_scenario", "fault_table", "sweep", "simulate", "SimulationError",
+    "solve_scenario", "fault_table", "sweep", "simulate", "SimulationError", "to_markdown", "to_latex",
 ]
 
 
@@ -72,7 +72,7 @@ def load_scenario(path) -> Scenario:
     return _load_scenario(_os.fspath(path))
 
 
-def solve_scenario(scenario) -> dict:
+def solve_scenario(scenario, strict=False) -> dict:
     """Run a scenario (a ``Scenario`` or a path) like ``ftforce solve --format json``.
 
     Returns that JSON document as a dict, produced by the same C++ function
@@ -80,33 +80,88 @@ def solve_scenario(scenario) -> dict:
     infinite limits are ``None``. The document is complete even where answers failed: a
     result with no answer (status below zero) carries its ``status`` and ``message``, and a
     state before the fault that has none gives the top-level ``status`` and ``message``.
+    The scenario's policies apply as in the CLI (the C++ ``analysis::run`` applies them): with
+    ``on_unreachable: error`` in the file, or ``strict=True`` (``--strict``), a
+    ``manipulator.force`` the arm cannot make raises ``ScenarioError``, as does a state whose
+    numbers overflow; otherwise the document's ``warnings`` name it.
 
     >>> out = ftforce.solve_scenario("examples/scenarios/paper_case2.yaml")
     >>> out["faults"][0]["strategies"]["optimal"]["final_jump_norm"]
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    return _solve_scenario(scenario)
+    return _solve_scenario(scenario, strict=bool(strict))
 
 
-def fault_table(scenario, up_to=None) -> dict:
+def fault_table(scenario, up_to=None, strict=False) -> dict:
     """Every fault set of a scenario at its pose, ranked worst first (``ftforce faults --format json``).
 
     ``scenario`` is a ``Scenario`` or a path. ``up_to``: every set of 1..K locked task joints
     instead of the scenario's fault sets (as ``--up-to K``). Returns the document of
     ``solve_scenario`` (1-based joints) with ``faults[]`` sorted worst first (by the optimal
     strategy's ``final_jump_norm`` where the scenario has it, else the first strategy's; ties
-    by ``jump_at_fault_norm``, then joint numbers) and a ``summary``: ``fault_sets``,
-    ``worst_jump_at_fault`` ``{locked, norm}`` and ``strategies``: per strategy ``recoverable``, ``degraded``,
-    ``failed``, ``worst`` ``{locked, final_jump_norm}``. The same C++ functions make the CLI's
-    document (analysis::rank_faults, report::to_json). ``ValueError`` for a bad ``up_to``.
+    by ``jump_at_fault_norm``, then joint numbers; final jumps equal within the tie tolerance
+    count as tied) and a ``summary``: ``fault_sets``, ``worst_jump_at_fault`` ``{locked, norm}``
+    and ``strategies``: per strategy ``recoverable`` (status ok: recovered within every
+    limit), ``degraded``, ``over_torque_limit``, ``failed``, ``worst`` ``{locked,
+    final_jump_norm}``. The same C++ functions make the CLI's document (analysis::run with the
+    scenario's policies, analysis::rank_faults, report::to_json); ``strict`` as in
+    ``solve_scenario``. ``ValueError`` for a bad ``up_to``.
 
     >>> table = ftforce.fault_table("examples/scenarios/paper_case2.yaml", up_to=2)
     >>> table["summary"]["strategies"]["optimal"]["recoverable"], table["faults"][0]["locked"]
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    return _fault_table(scenario, up_to)
+    return _fault_table(scenario, up_to, strict=bool(strict))
+
+
+def _document_table(document, fmt: str, function: str) -> str:
+    import json
+    from collections.abc import Mapping
+
+    from . import _core
+
+    if not isinstance(document, Mapping):
+        raise TypeError(f"{function}: document: expected the dict of ftforce.solve_scenario or ftforce.fault_table "
+                        f"(or json.load of ftforce solve/faults --format json), got {type(document).__name__}")
+    try:
+        text = json.dumps(document, allow_nan=False)
+    except ValueError:
+        raise ValueError(f"{function}: document: holds NaN or an infinite number (the documents write null "
+                         "for no bound)") from None
+    except TypeError as error:
+        raise TypeError(f"{function}: document: not JSON data ({error})") from None
+    return _core._document_table(text, fmt)
+
+
+def to_markdown(document) -> str:
+    """A document of ``solve_scenario`` or ``fault_table`` as Markdown tables (GitHub pipe tables).
+
+    The text of ``ftforce solve --format markdown`` (or ``faults``, for a document with a
+    ``summary``), by the same C++ function (``report::document_to_markdown``): for ``solve`` the
+    forces per task component and the torques per task joint, before the fault and per fault
+    set and strategy; for ``faults`` the ranking (one row per fault set, worst first) and the
+    summary per strategy. Units in every header; joints 1-based. ``ValueError`` naming the key
+    for a dict that is not such a document.
+
+    >>> print(ftforce.to_markdown(ftforce.fault_table("examples/scenarios/paper_case2.yaml", up_to=2)))
+    """
+    return _document_table(document, "markdown", "to_markdown")
+
+
+def to_latex(document) -> str:
+    """A document of ``solve_scenario`` or ``fault_table`` as LaTeX tabulars in booktabs style.
+
+    The text of ``ftforce solve --format latex`` (or ``faults``), by the same C++ function
+    (``report::document_to_latex``): the tables of ``to_markdown`` with ``\\toprule``,
+    ``\\midrule`` and ``\\bottomrule`` (defined as ``\\hline`` where the paper does not load
+    booktabs), units in the headers, the scenario and its warnings as ``%`` comments. The body is
+    ASCII, so it compiles with LaTeX's base packages; ``\\input`` it inside a ``table``.
+
+    >>> open("case2.tex", "w").write(ftforce.to_latex(ftforce.solve_scenario("examples/scenarios/paper_case2.yaml")))
+    """
+    return _document_table(document, "latex", "to_latex")
 
 
 def simulate(scenario):
@@ -186,11 +241,15 @@ def _frame(text: str, plan: dict):
 
     text_columns = set(plan["text_columns"])
     numeric = [c for c in plan["columns"] if c not in text_columns]
-    return pd.read_csv(io.StringIO(text), dtype={c: str for c in text_columns}, keep_default_na=False,
-                       na_values={c: [""] for c in numeric}, float_precision="round_trip")
+    df = pd.read_csv(io.StringIO(text), dtype={c: str for c in text_columns}, keep_default_na=False,
+                     na_values={c: [""] for c in numeric}, float_precision="round_trip")
+    # What the numbers are in (angle unit, joint types, task components, weights): ftforce.plot
+    # labels its axes from it. Plain data, so that the DataFrame still pickles.
+    df.attrs["ftforce"] = dict(plan.get("units", {}))
+    return df
 
 
-def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None, per_fault=False):
+def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None, per_fault=False, strict=False):
     """The scenario's fault table at many poses, as ``ftforce sweep`` (a pandas DataFrame).
 
     Exactly one of:
@@ -206,9 +265,13 @@ def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None,
     strategies with the torques ``J_task^T F``. The columns and values are the CLI's CSV, row
     for row: ``pose`` (0-based), [``t``], ``q1..qn`` (the scenario's unit), ``rank``,
     ``status``, ``fault_sets``, ``worst_jump_at_fault``, ``worst_jump_at_fault_locked`` and per
-    strategy S ``S_worst_final_jump``, ``S_worst_locked``, ``S_recoverable``, ``S_failed``; with
+    strategy S ``S_worst_final_jump``, ``S_worst_locked``, ``S_recoverable`` (status ok only:
+    recovered within every limit), ``S_over_torque_limit``, ``S_failed``; with
     ``per_fault=True`` one row per (pose, fault set): ``pose``, [``t``], ``q1..qn``, ``locked``,
-    ``jump_at_fault_norm``, ``S_final_jump_norm``, ``S_status``. Locked joints are text
+    ``jump_at_fault_norm``, ``S_final_jump_norm``, ``S_status``. Poses where the arm cannot
+    make the scenario's ``manipulator.force`` give a ``UserWarning``; with ``on_unreachable:
+    error`` (or ``strict=True``, the CLI's ``--strict``) they are rows with the status
+    ``force_unreachable`` and no answers. Locked joints are text
     (``"2+4"``, 1-based); a cell the CSV leaves empty is NaN (numbers) or ``""`` (text), so an
     integer column with a pose without an answer (``rank``) is float.
 
@@ -226,7 +289,7 @@ def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None,
     spec = _pose_spec(grid, samples, seed, path)
     workers = _threads(threads)
     plan = _core._sweep_plan(scenario, per_fault=per_fault, **spec)
-    text = _core._sweep_text(scenario, per_fault=per_fault, threads=workers, **spec)
+    text = _core._sweep_text(scenario, per_fault=per_fault, threads=workers, strict=bool(strict), **spec)
     return _frame(text, plan)
 
 
