@@ -15,6 +15,14 @@ std::string greater(double min, double max) {
 
 std::string negative(double limit) { return "a symmetric limit must be >= 0, got " + echo_number(limit); }
 
+// One side of {min, max}: a number (the same bound on every entry) or one per entry.
+std::vector<double> side_numbers(Value& side, std::size_t n, const std::string& why, AllowedInfinity allowed,
+                                 bool& lists) {
+  if (side.shape() == Shape::Number) return std::vector<double>(n, side.number(allowed));
+  lists = true;
+  return side.numbers(n, why, allowed);
+}
+
 }  // namespace
 
 Bounds read(Value& value, const Spec& spec) {
@@ -49,11 +57,13 @@ Bounds read(Value& value, const Spec& spec) {
       return out;
     case Shape::Map: {
       value.check_sides();
-      out.min = value.side(false, min_hint)->numbers(n, spec.why, AllowedInfinity::Negative);
-      out.max = value.side(true, max_hint)->numbers(n, spec.why, AllowedInfinity::Positive);
+      bool lists = false;  // a label names the entry only where the user wrote entries
+      out.min = side_numbers(*value.side(false, min_hint), n, spec.why, AllowedInfinity::Negative, lists);
+      out.max = side_numbers(*value.side(true, max_hint), n, spec.why, AllowedInfinity::Positive, lists);
       for (std::size_t i = 0; i < n; ++i) {
         if (out.min[i] > out.max[i]) {
-          value.fail((i < spec.labels.size() ? spec.labels[i] + ": " : std::string()) + greater(out.min[i], out.max[i]));
+          value.fail((lists && i < spec.labels.size() ? spec.labels[i] + ": " : std::string()) +
+                     greater(out.min[i], out.max[i]));
         }
       }
       return out;
@@ -67,7 +77,14 @@ Bounds read(Value& value, const Spec& spec) {
       for (std::size_t i = 0; i < n; ++i) out.min[i] = -out.max[i];
       return out;
     }
-    case Shape::Number:
+    case Shape::Number: {
+      // One symmetric limit for every entry: `30` is `[30, 30, ...]`.
+      const double limit = value.number(AllowedInfinity::Positive);
+      if (limit < 0) value.fail(negative(limit) + spec.negative_hint);
+      out.min.assign(n, -limit);
+      out.max.assign(n, limit);
+      return out;
+    }
     case Shape::Other:
       break;
   }

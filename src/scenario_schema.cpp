@@ -51,8 +51,9 @@ const std::vector<Key>& all_keys() {
    "frame of the task forces: the tool (end-effector) frame, as the paper's tables, or the base frame"},
   {"task", "components", "list of `fx fy fz mx my mz`", "no", "`[fx, fy, fz]`",
    "the wrench components the cooperation must hold, distinct and in this order"},
-  {"task", "joints", "list of joints (numbers or names)", "no", "all joints",
-   "the joints that produce the manipulator's force, distinct and increasing"},
+  {"task", "joints", "list of joints (numbers or names), or `all`", "no", "all joints",
+   "the joints that produce the manipulator's force, distinct and increasing; `all`: every joint of the chain (as "
+   "when the key is absent)"},
   {"task", "weights", "list of positive finite numbers, one per component", "no", "all `1`",
    "every jump norm is the weighted norm `\\|W v\\|`, `W = diag(weights)`; `optimal` minimises `\\|W dF\\|` (its "
    "later stages unchanged); the paper's strategies keep their formulas, only their norms are weighted. Needed when "
@@ -62,14 +63,16 @@ const std::vector<Key>& all_keys() {
    "the manipulator's force `mF` on the task components; the torques are `tau = J_task^T mF`"},
   {"manipulator", "torque", "list, one per task joint", "one of force/torque", "",
    "the torques `tau` of `task.joints` (N m), in that order"},
-  {"manipulator", "torque_limit", "`{min: [...], max: [...]}`, a list of symmetric limits, or `none`", "no",
+  {"manipulator", "torque_limit", "a [limit](#limits): a number, a list, `{min: ..., max: ...}`, or `none`", "no",
    "the robot model's limits",
-   "limits on the motor torque of each task joint; `-.inf`/`.inf` for no bound; `none` ignores every limit, also "
-   "the model's"},
+   "limits on the motor torque of each task joint (N m; N for a prismatic joint), in `task.joints` order; one "
+   "number `l` is `[-l, l]` on every task joint (`50`: -50..50 N m each); `none` ignores every limit, also the "
+   "model's"},
   {"human", "force", "list, one per component", "yes", "", "the human's force `hF` before the fault"},
-  {"human", "limit", "list of symmetric limits `>= 0`, `{min: [...], max: [...]}`, or `none`", "yes", "",
-   "bound on the human's **total** force per component: `min_i <= hF_i + dh_i <= max_i`; a list `[l, ...]` means "
-   "`[-l, l]`; `.inf` for no bound; `none` for no bound at all"},
+  {"human", "limit", "a [limit](#limits): a number, a list, `{min: ..., max: ...}`, or `none`", "yes", "",
+   "bound on the human's **total** force per component: `min_i <= hF_i + dh_i <= max_i`; one number `l` is "
+   "`[-l, l]` on every task component (`30`: -30..30, in N on a force and in N m on a moment alike); a list "
+   "`[l, ...]` is `[-l, l]` per component; `none` for no bound at all"},
 
   // ---- robot -----------------------------------------------------------------------------------
   {"robot", "name", "text", "no", "`inline`", "the inline robot's name, printed in outputs", "inline"},

@@ -114,8 +114,11 @@ ForceTask read_task(Reader& r, const std::optional<Item>& item, const Chain& cha
         task.components.push_back(c);
       }
     }
-    if (std::optional<Item> joints = r.find(*item, "joints")) {
-      const std::vector<Item> items = r.list(*joints, "a list of joints (numbers from 1, or names)");
+    // `all` is every joint of the chain, as an absent key (and as `faults: all`).
+    std::optional<Item> joints = r.find(*item, "joints");
+    if (joints && yaml::is_word(*joints, "all")) joints.reset();
+    if (joints) {
+      const std::vector<Item> items = r.list(*joints, "a list of joints (numbers from 1, or names), or the word all");
       if (items.empty()) {
         r.fail(*joints, "the list is empty: name the joints that produce the force (or omit the key for all)");
       }
@@ -171,7 +174,9 @@ void read_manipulator(Reader& r, const Item& item, const ForceTask& task, Cooper
     state.torque = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
   }
   if (std::optional<Item> limit = r.find(item, "torque_limit")) {
-    yaml::LimitItem value(r, *limit, "expected {min: [...], max: [...]}, a list of symmetric limits, or none; got ");
+    yaml::LimitItem value(r, *limit,
+                          "expected a number (every task joint), a list of symmetric limits, {min: ..., max: ...}, "
+                          "or none; got ");
     limits::Spec spec;
     spec.size = nt;
     for (int j : task.joints) spec.labels.push_back("joint " + std::to_string(j + 1));
@@ -195,7 +200,9 @@ void read_human(Reader& r, const Item& item, const ForceTask& task, Cooperation&
   const std::vector<double> force = r.numbers(r.require(item, "force", "N, per task component"), m, why);
   state.human_force = Eigen::Map<const Eigen::VectorXd>(force.data(), static_cast<Eigen::Index>(m));
   const Item limit = r.require(item, "limit", "bound on |human force| per component, {min: [...], max: [...]} or none");
-  yaml::LimitItem value(r, limit, "expected a list of symmetric limits, {min: [...], max: [...]} or none; got ");
+  yaml::LimitItem value(r, limit,
+                        "expected a number (every component), a list of symmetric limits, {min: ..., max: ...} or "
+                        "none; got ");
   limits::Spec spec;
   spec.size = m;
   for (Component c : task.components) spec.labels.emplace_back(to_string(c));

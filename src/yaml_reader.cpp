@@ -283,7 +283,12 @@ std::vector<double> Reader::numbers(const Item& item, std::size_t size, const st
 limits::Shape LimitItem::shape() {
   const YAML::Node& node = item_.node;
   if (is_word(item_, "none")) return limits::Shape::NoneWord;
-  if (node.IsScalar()) return limits::Shape::Number;  // or not: number() says so
+  if (node.IsScalar()) {
+    // A number, or text meant as one (quoted, out of range: number() says why); any other
+    // word is not a limit, and fail_shape lists what is.
+    const bool number_like = is_string_scalar(node) || read_number(node.Scalar()).error != NumberError::NotANumber;
+    return number_like ? limits::Shape::Number : limits::Shape::Other;
+  }
   if (node.IsSequence()) return limits::Shape::List;
   if (node.IsMap()) return limits::Shape::Map;
   return limits::Shape::Other;

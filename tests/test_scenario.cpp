@@ -364,6 +364,26 @@ std::vector<BadScenario> bad_scenarios() {
        5, "robot.joints[1]", {"'a' is already used by joint 1"}},
       {"UrdfFileMissing", edit("robot: puma560\n", "robot: {urdf: no_such_robot.urdf}\n"), 1, "robot.urdf",
        {"no_such_robot.urdf"}},
+      // The short forms (issue 20 item 5) refuse what they cannot mean, at their key and line.
+      {"TaskJointsWrongWord", edit("  joints: [1, 2, 3]", "  joints: alll"), 7, "task.joints",
+       {"or the word all", "got 'alll'"}},
+      {"HumanLimitNegativeNumber", edit("  limit: [20, 20, 20]", "  limit: -5"), 12, "human.limit",
+       {"a symmetric limit must be >= 0, got -5", "{min: [...], max: [...]}"}},
+      {"HumanLimitNanNumber", edit("  limit: [20, 20, 20]", "  limit: .nan"), 12, "human.limit",
+       {"must be a number, got .nan"}},
+      {"HumanLimitMinusInfNumber", edit("  limit: [20, 20, 20]", "  limit: -.inf"), 12, "human.limit",
+       {"only .inf, for no bound, is allowed here"}},
+      {"HumanLimitWord", edit("  limit: [20, 20, 20]", "  limit: off"), 12, "human.limit",
+       {"expected a number (every component), a list of symmetric limits", "or none; got 'off'"}},
+      {"TorqueLimitNumberSidesMinAboveMax",
+       edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque_limit: {min: 10, max: 5}\n"), 10,
+       "manipulator.torque_limit", {"torque_limit: min 10 is greater than max 5"}},
+      {"TorqueLimitMixedSidesMinAboveMax",
+       edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque_limit: {min: -10, max: [10, -20, 10]}\n"), 10,
+       "manipulator.torque_limit", {"joint 2: min -10 is greater than max -20"}},
+      {"TorqueLimitNumberSideWrongLength",
+       edit("  force: [45, 70, 5]\n", "  force: [45, 70, 5]\n  torque_limit: {min: -10, max: [10, 20]}\n"), 10,
+       "manipulator.torque_limit.max", {"needs 3 values (one per task joint, task.joints [1, 2, 3]), got 2"}},
   };
 }
 
@@ -743,6 +763,55 @@ TEST(ScenarioParse, DegreesAndRadiansGiveTheSameResult) {
       }
     }
   }
+}
+
+// The short forms of issue 20 item 5 read as the long forms they stand for: the same Scenario
+// and the same report, byte for byte (a limit that binds, so that a wrong reading shows).
+TEST(ScenarioParse, ShortFormsReadAsTheirLongForms) {
+  const std::string torque = "  force: [45, 70, 5]\n";
+  const auto with_torque_limit = [&](const std::string& limit) {
+    return edit(torque, torque + "  torque_limit: " + limit + "\n");
+  };
+  struct Pair {
+    const char* what;
+    std::string short_form, long_form;
+  };
+  const std::vector<Pair> pairs = {
+      {"task.joints: all", edit("  joints: [1, 2, 3]", "  joints: all"), edit("  joints: [1, 2, 3]", "  joints: [1, 2, 3, 4, 5, 6]")},
+      {"task.joints: all is the absent key", edit("  joints: [1, 2, 3]", "  joints: all"), edit("  joints: [1, 2, 3]\n", "")},
+      {"human.limit: 12", edit("  limit: [20, 20, 20]", "  limit: 12"), edit("  limit: [20, 20, 20]", "  limit: [12, 12, 12]")},
+      {"human.limit: .inf", edit("  limit: [20, 20, 20]", "  limit: .inf"),
+       edit("  limit: [20, 20, 20]", "  limit: [.inf, .inf, .inf]")},
+      {"human.limit: {min: -12, max: 15}", edit("  limit: [20, 20, 20]", "  limit: {min: -12, max: 15}"),
+       edit("  limit: [20, 20, 20]", "  limit: {min: [-12, -12, -12], max: [15, 15, 15]}")},
+      {"torque_limit: 30", with_torque_limit("30"), with_torque_limit("[30, 30, 30]")},
+      {"torque_limit: {min: -25, max: [30, 40, 50]}", with_torque_limit("{min: -25, max: [30, 40, 50]}"),
+       with_torque_limit("{min: [-25, -25, -25], max: [30, 40, 50]}")},
+  };
+  for (const Pair& p : pairs) {
+    SCOPED_TRACE(p.what);
+    const Scenario a = parse(p.short_form + "strategies: [robot_first, optimal]\n");
+    const Scenario b = parse(p.long_form + "strategies: [robot_first, optimal]\n");
+    EXPECT_EQ(a.task.joints, b.task.joints);
+    expect_same_vector(a.state.human_min, b.state.human_min, "human_min");
+    expect_same_vector(a.state.human_max, b.state.human_max, "human_max");
+    expect_same_vector(a.options.torque_min, b.options.torque_min, "torque_min");
+    expect_same_vector(a.options.torque_max, b.options.torque_max, "torque_max");
+    EXPECT_EQ(report::to_json(analysis::run(a)), report::to_json(analysis::run(b)));
+  }
+  // The values themselves, so that both sides cannot be wrong alike.
+  const Scenario joints_all = parse(pairs[0].short_form);
+  EXPECT_EQ(joints_all.task.joints, (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  const Scenario human = parse(pairs[4].short_form);
+  EXPECT_EQ(human.state.human_min, Eigen::Vector3d(-12, -12, -12));
+  EXPECT_EQ(human.state.human_max, Eigen::Vector3d(15, 15, 15));
+  const Scenario torque_30 = parse(pairs[5].short_form);
+  EXPECT_EQ(torque_30.options.torque_min, Eigen::Vector3d(-30, -30, -30));
+  EXPECT_EQ(torque_30.options.torque_max, Eigen::Vector3d(30, 30, 30));
+  // And a limit reaches the report, so the equalities above are not of reports blind to it.
+  const report::Report bound = analysis::run(parse(pairs[2].short_form));
+  const report::Report loose = analysis::run(parse(kBase));
+  EXPECT_NE(report::to_json(bound), report::to_json(loose));
 }
 
 }  // namespace

@@ -72,10 +72,11 @@ struct Bounds {
   std::vector<double> max;
 };
 
-/// Reads a limit by the grammar (docs/scenario-format.md, "Limits"): `none`; a list of
-/// symmetric limits >= 0 (`.inf` for no bound); `{min, max}` with min <= max per entry
-/// (`-.inf` / `.inf` for no bound); for a single limit, a number >= 0 or `{min, max}` of
-/// numbers. Throws through the Value.
+/// Reads a limit by the grammar (docs/scenario-format.md, "Limits"): `none`; one number
+/// >= 0, the symmetric limit of every entry; a list of symmetric limits >= 0 (`.inf` for no
+/// bound); `{min, max}` with min <= max per entry, each side a list or one number for every
+/// entry (`-.inf` / `.inf` for no bound); for a single limit, a number >= 0 or `{min, max}`
+/// of numbers. Throws through the Value.
 Bounds read(Value& value, const Spec& spec);
 
 }  // namespace ftforce::limits

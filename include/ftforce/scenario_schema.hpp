@@ -8,7 +8,7 @@
 //
 // Adding a key: one row here (in the order the docs and the "valid keys" message list it),
 // the read in its section's function (src/scenario_*.cpp), the rendered row pasted into
-// docs/scenario-format.md (the test prints it). docs/architecture.md, "The scenario reader".
+// docs/scenario-format.md (the test prints it). docs/architecture.md lists the reader's files.
 #pragma once
 
 #include <string>
