@@ -5,6 +5,7 @@
 // Joints are 0-based here as in the C++ API; solve_scenario's JSON is 1-based, as the CLI's.
 #include "ftforce/ftforce.hpp"
 #include "ftforce/analysis.hpp"
+#include "ftforce/dh_table.hpp"
 #include "ftforce/limits.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
@@ -12,6 +13,7 @@
 #include "ftforce/sweep.hpp"
 #include "ftforce/urdf.hpp"
 
+#include "../src/suggest.hpp"  // "did you mean" for a row's keys, as the scenario reader suggests
 #include "../src/text.hpp"  // how names are quoted in messages, as the library quotes them
 
 #include <pybind11/numpy.h>
@@ -295,13 +297,16 @@ double checked_number(py::handle object, const std::string& name, AllowedInfinit
 }
 
 // A limit given to Python, as limits::read asks for it (ftforce/limits.hpp, the one grammar of
-// the scenario file's limits): the word "none"; a number; a dict {"min": ..., "max": ...} or a
-// pair (min, max), each side a number or an array of one value per entry. `expected` is the
-// message for a value of another shape.
+// the scenario file's limits): the word "none"; a number (the symmetric limit of every entry);
+// a dict {"min": ..., "max": ...} or a pair (min, max), each side a number or an array of one
+// value per entry. `expected` is the message for a value of another shape.
 class PyLimit final : public limits::Value {
  public:
   PyLimit(py::handle object, std::string name, std::string expected, bool side = false)
-      : object_(object), name_(std::move(name)), expected_(std::move(expected)), side_(side) {}
+      : object_(py::reinterpret_borrow<py::object>(object)),
+        name_(std::move(name)),
+        expected_(std::move(expected)),
+        side_(side) {}
 
   limits::Shape shape() override {
     if (py::isinstance<py::str>(object_)) {
@@ -347,10 +352,8 @@ class PyLimit final : public limits::Value {
     const std::string shape = shape_text({n});
     Array a = as_array(object_, name_, "() or " + shape);
     std::vector<double> out(size);
-    if (a.ndim() == 0) {
-      // A number on a side of the pair bounds every entry alike.
-      std::fill(out.begin(), out.end(), checked_number(object_, name_, allowed));
-    } else if (a.ndim() == 1 && a.shape(0) == n) {
+    // (A number on a side is the grammar's: limits::read asks for it by number().)
+    if (a.ndim() == 1 && a.shape(0) == n) {
       for (py::ssize_t i = 0; i < n; ++i) {
         const double value = a.at(i);
         const std::string problem = finite_problem(value, allowed);
@@ -369,7 +372,7 @@ class PyLimit final : public limits::Value {
   [[noreturn]] void fail_shape() override { value_error(name_ + ": " + expected_); }
 
  private:
-  py::handle object_;
+  py::object object_;
   std::string name_;
   std::string expected_;
   bool side_;
@@ -421,7 +424,8 @@ Solver make_solver(const Chain& chain, const std::vector<std::string>& component
   options.fast_paths = fast_paths;
   if (!torque_limits.is_none()) {
     // The scenario file's grammar of limits (ftforce/limits.hpp), in Python's syntax.
-    PyLimit value(torque_limits, "torque_limits", "expected None, \"none\" or a pair (min, max)");
+    PyLimit value(torque_limits, "torque_limits",
+                  "expected None, \"none\", a number (symmetric, every task joint) or a pair (min, max)");
     limits::Spec spec;
     spec.size = static_cast<std::size_t>(nt);
     for (int j : resolved.joints) spec.labels.push_back("joint " + std::to_string(j + 1));
@@ -607,6 +611,123 @@ JointType joint_type_arg(const std::string& name, const std::string& where) {
   value_error(where + ".type: '" + name + "' is not one of: revolute, prismatic");
 }
 
+// The keys a Python row takes beyond the scenario file's (dh_table::row_keys()): the legacy
+// torque_min / torque_max (one torque_limit {min, max} by the same grammar) and the inertia.
+const std::vector<std::string>& python_row_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out = dh_table::row_keys();
+    for (const char* extra : {"torque_min", "torque_max", "inertia"}) out.emplace_back(extra);
+    return out;
+  }();
+  return keys;
+}
+
+// One row of ftforce.dh, as the DH table's checks ask for it (ftforce/dh_table.hpp): the
+// same checks and problem texts as an inline joint of a scenario file, at "rows[i].key". A
+// row is a dict of the file's keys (`type` defaults to revolute) or [a, alpha, d, offset] of
+// a revolute joint.
+class PyDhRow final : public dh_table::Row {
+ public:
+  PyDhRow(py::handle row, std::string where) : where_(std::move(where)) {
+    if (py::isinstance<py::dict>(row)) {
+      dict_ = row.cast<py::dict>();
+      for (auto item : dict_) {
+        const std::string key = py::str(item.first);
+        if (std::find(python_row_keys().begin(), python_row_keys().end(), key) == python_row_keys().end()) {
+          value_error(where_ + "." + key + ": unknown key " +
+                      detail::choices_hint(key, python_row_keys(), "expected one of"));
+        }
+      }
+      return;
+    }
+    Array a = as_array(row, where_, "(4,) [a, alpha, d, offset] or a dict");
+    if (a.ndim() != 1 || a.shape(0) != 4) {
+      value_error(where_ + ": expected shape (4,) [a, alpha, d, offset] or a dict, got " + shape_of(a));
+    }
+    const char* names[] = {"a", "alpha", "d", "offset"};
+    for (py::ssize_t i = 0; i < 4; ++i) dict_[names[i]] = py::float_(a.at(i));
+  }
+  bool has(std::string_view key) override {
+    if (key == "torque_limit") return contains("torque_limit") || contains("torque_min") || contains("torque_max");
+    return contains(key);
+  }
+  JointType type() override {
+    if (!contains("type")) return JointType::Revolute;
+    return joint_type_arg(py::str(at("type")), where_);
+  }
+  double number(std::string_view key, const std::string& hint, AllowedInfinity allowed) override {
+    if (!contains(key)) {
+      value_error(field(key) + ": missing required key" + (hint.empty() ? std::string() : " (" + hint + ")"));
+    }
+    return checked_number(at(key), field(key), allowed);
+  }
+  std::string name(std::string_view key) override {
+    const py::object value = at(key);
+    if (!py::isinstance<py::str>(value) || py::len(value) == 0) value_error(field(key) + ": expected a joint name");
+    return value.cast<std::string>();
+  }
+  Eigen::Vector3d vector3(std::string_view key, const std::string&) override {
+    Array a = vector_arg(at(key), field(key), 3);
+    Eigen::Vector3d out;
+    for (py::ssize_t i = 0; i < 3; ++i) {
+      const std::string problem = finite_problem(a.at(i), AllowedInfinity::None);
+      if (!problem.empty()) value_error(field(key) + "[" + std::to_string(i) + "]: " + problem);
+      out[i] = a.at(i);
+    }
+    return out;
+  }
+  std::unique_ptr<limits::Value> limit(std::string_view) override {
+    const std::string expected = "expected a number (symmetric limit), a pair (min, max) or {\"min\": ..., \"max\": ...}";
+    const bool apart = contains("torque_min") || contains("torque_max");
+    if (contains("torque_limit")) {
+      if (apart) value_error(field("torque_limit") + ": give torque_limit or torque_min / torque_max, not both");
+      return std::make_unique<PyLimit>(at("torque_limit"), field("torque_limit"), expected);
+    }
+    // torque_min / torque_max: the {min, max} form, an absent side unbounded.
+    py::dict sides;
+    sides["min"] = contains("torque_min") ? at("torque_min") : py::float_(-kInf);
+    sides["max"] = contains("torque_max") ? at("torque_max") : py::float_(kInf);
+    return std::make_unique<PyLimit>(sides, where_ + ".torque_min/torque_max", expected);
+  }
+  void extend(Joint& joint) override {
+    if (!contains("inertia")) return;
+    if (!joint.inertial) fail("inertia", "an inertia needs the link's mass (add 'mass')");
+    Array a = as_array(at("inertia"), field("inertia"), "(3, 3)");
+    if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
+      value_error(field("inertia") + ": expected shape (3, 3), got " + shape_of(a));
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) joint.inertial->inertia(i, j) = a.at(i, j);
+  }
+  [[noreturn]] void fail(std::string_view key, const std::string& problem) override {
+    value_error(field(key) + ": " + problem);
+  }
+  [[noreturn]] void fail_row(const std::string& problem) override { value_error(where_ + ": " + problem); }
+
+ private:
+  bool contains(std::string_view key) const { return dict_.contains(py::str(std::string(key))); }
+  py::object at(std::string_view key) const { return dict_[py::str(std::string(key))]; }
+  std::string field(std::string_view key) const { return where_ + "." + std::string(key); }
+  py::dict dict_;
+  std::string where_;
+};
+
+class PyDhTable final : public dh_table::Table {
+ public:
+  explicit PyDhTable(py::handle rows) {
+    for (py::handle row : py::iter(rows)) rows_.append(row);
+  }
+  std::size_t size() override { return py::len(rows_); }
+  std::unique_ptr<dh_table::Row> row(std::size_t i) override {
+    return std::make_unique<PyDhRow>(rows_[i], "rows[" + std::to_string(i) + "]");
+  }
+  [[noreturn]] void fail(const std::string& problem) override { value_error("rows: " + problem); }
+
+ private:
+  py::list rows_;
+};
+
+// ftforce.dh: the scenario file's inline DH table (dh_table::read_table), angles in rad.
 Chain make_dh(py::object rows, const std::string& convention, const std::string& name, py::object base,
               py::object tool) {
   DhConvention conv = DhConvention::Standard;
@@ -615,86 +736,11 @@ Chain make_dh(py::object rows, const std::string& convention, const std::string&
   } else if (convention != "standard") {
     value_error("convention: '" + convention + "' is not one of: standard, modified");
   }
-  std::vector<DhRow> table;
-  struct Extra {
-    std::string name;
-    double q_min = -kInf, q_max = kInf, torque_min = -kInf, torque_max = kInf;
-    std::optional<Inertial> inertial;
-  };
-  std::vector<Extra> extras;
-  std::size_t index = 0;
-  for (py::handle row : py::iter(rows)) {
-    const std::string where = "rows[" + std::to_string(index) + "]";
-    DhRow r;
-    Extra e;
-    if (py::isinstance<py::dict>(row)) {
-      for (auto [key_obj, value] : row.cast<py::dict>()) {
-        const std::string key = py::str(key_obj);
-        const std::string field = where + "." + key;
-        if (key == "a") r.a = number(value, field);
-        else if (key == "alpha") r.alpha = number(value, field);
-        else if (key == "d") r.d = number(value, field);
-        else if (key == "theta") r.theta = number(value, field);
-        else if (key == "offset") r.offset = number(value, field);
-        else if (key == "type") r.type = joint_type_arg(py::str(value), where);
-        else if (key == "name") e.name = py::str(value);
-        else if (key == "q_min") e.q_min = number(value, field);
-        else if (key == "q_max") e.q_max = number(value, field);
-        else if (key == "torque_min") e.torque_min = number(value, field);
-        else if (key == "torque_max") e.torque_max = number(value, field);
-        else if (key == "torque_limit") {
-          const double limit = number(value, field);
-          e.torque_min = -limit;
-          e.torque_max = limit;
-        } else if (key == "mass") {
-          if (!e.inertial) e.inertial = Inertial{};
-          e.inertial->mass = number(value, field);
-        } else if (key == "com") {
-          if (!e.inertial) e.inertial = Inertial{};
-          Array a = vector_arg(value, field, 3);
-          e.inertial->com = Eigen::Map<const Eigen::Vector3d>(a.data());
-        } else if (key == "inertia") {
-          if (!e.inertial) e.inertial = Inertial{};
-          Array a = as_array(value, field, "(3, 3)");
-          if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
-            value_error(field + ": expected shape (3, 3), got " + shape_of(a));
-          }
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) e.inertial->inertia(i, j) = a.at(i, j);
-        } else {
-          value_error(field + ": unknown key (expected a, alpha, d, theta, offset, type, name, q_min, q_max, "
-                      "torque_min, torque_max, torque_limit, mass, com, inertia)");
-        }
-      }
-    } else {
-      Array a = as_array(row, where, "(4,) [a, alpha, d, offset] or a dict");
-      if (a.ndim() != 1 || a.shape(0) != 4) {
-        value_error(where + ": expected shape (4,) [a, alpha, d, offset] or a dict, got " + shape_of(a));
-      }
-      r.a = a.at(0);
-      r.alpha = a.at(1);
-      r.d = a.at(2);
-      r.offset = a.at(3);
-    }
-    table.push_back(r);
-    extras.push_back(e);
-    ++index;
-  }
   const Transform b = base.is_none() ? Transform::Identity() : transform_arg(base, "base");
   const Transform t = tool.is_none() ? Transform::Identity() : transform_arg(tool, "tool");
-  const std::string description = std::string(to_string(conv)) + " DH table from Python";
-  const Chain plain = conv == DhConvention::Standard ? dh::standard(name, table, b, t, description)
-                                                     : dh::modified(name, table, b, t, description);
-  std::vector<Joint> joints = plain.joints();
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    if (!extras[i].name.empty()) joints[i].name = extras[i].name;
-    joints[i].q_min = extras[i].q_min;
-    joints[i].q_max = extras[i].q_max;
-    joints[i].torque_min = extras[i].torque_min;
-    joints[i].torque_max = extras[i].torque_max;
-    joints[i].inertial = extras[i].inertial;
-  }
-  return Chain(name, std::move(joints), b, t, description);
+  PyDhTable table(rows);
+  return dh_table::read_table(table, conv, dh_table::AngleUnit{.factor = 1.0, .name = "rad"}, name, b, t,
+                              std::string(to_string(conv)) + " DH table from Python");
 }
 
 [[noreturn]] void file_error(const std::string& path, const std::string& message) {

@@ -113,7 +113,7 @@ class Result:
 class Solver:
     def __init__(self, chain: Chain, components: Sequence[str] = ("fx", "fy", "fz"),
                  joints: Optional[Joints] = (0, 1, 2), frame: str = "tool",
-                 torque_limits: Union[None, str, Tuple[ArrayLike, ArrayLike]] = None,
+                 torque_limits: Union[None, str, float, Tuple[ArrayLike, ArrayLike]] = None,
                  gravity: Optional[bool] = None, prefer: str = "robot", weights: Optional[ArrayLike] = None, *,
                  rank_tolerance: float = 1e-10,
                  jump_tolerance: float = 1e-9, tie_tolerance: float = 1e-7, max_iterations: int = 0,

@@ -74,7 +74,7 @@ def test_dh_errors():
         ftforce.dh([{"a": "x"}])
     with pytest.raises(ValueError, match="convention: 'craig'"):
         ftforce.dh([[0, 0, 0, 0]], convention="craig")
-    with pytest.raises(ValueError, match="not finite"):   # the C++ message
+    with pytest.raises(ValueError, match=r"rows\[0\]\.a: must be a finite number, got \.inf"):  # the file's message
         ftforce.dh([[np.inf, 0, 0, 0]])
     with pytest.raises(ValueError):                         # more than MAX_DOF joints
         ftforce.dh([[0.1, 0, 0, 0]] * (ftforce.MAX_DOF + 1))
