@@ -1069,7 +1069,9 @@ PYBIND11_MODULE(_core, m) {
         "theta (rad, fixed angle of a prismatic joint), offset (rad or m), type ('revolute' | 'prismatic'), "
         "and optionally name, q_min, q_max, torque_limit or torque_min/torque_max, mass (kg), com (3,) (m), "
         "inertia (3, 3) (kg m^2); or 4 numbers [a, alpha, d, offset] of a revolute joint. convention: "
-        "'standard' (distal, Corke) or 'modified' (Craig: a and alpha are a_{i-1}, alpha_{i-1}).");
+        "'standard' (distal, Corke) or 'modified' (Craig: a and alpha are a_{i-1}, alpha_{i-1}). Each row is "
+        "checked as a scenario file's inline joint, with the same messages (a revolute joint's theta, a "
+        "prismatic joint's d, mass on every link or none, ...).");
 
   // ---- Result
   py::class_<PyResult>(m, "Result",

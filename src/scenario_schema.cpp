@@ -170,13 +170,15 @@ void render(std::string_view map, std::string_view strip, std::string& out) {
   for (const Key& key : all_keys()) {
     if (key.map != map) continue;
     const std::string path = path_of(map, key.name);
-    std::string shown = "`" + path.substr(strip.size()) + "`";
-    if (!key.form.empty()) shown += key.form == "urdf" ? " (URDF)" : " (inline)";
-    out += "| " + shown + " |";
+    // Appends, not operator+ chains: GCC 12's -Wrestrict misreads those (a false positive).
+    out.append("| `").append(std::string_view(path).substr(strip.size())).append("`");
+    if (!key.form.empty()) out.append(key.form == "urdf" ? " (URDF)" : " (inline)");
+    out.append(" |");
     for (std::string_view cell : {key.type, key.required, key.default_value, key.meaning}) {
-      out += cell.empty() ? std::string(" |") : " " + std::string(cell) + " |";
+      if (!cell.empty()) out.append(" ").append(cell);
+      out.append(" |");
     }
-    out += "\n";
+    out.append("\n");
     // A map of its own table (robot, simulation) has its own table; task etc. follow here.
     const bool own_table = map.empty() && (key.name == "robot" || key.name == "simulation");
     if (!own_table) render(path, strip, out);
