@@ -5,12 +5,15 @@
 // Joints are 0-based here as in the C++ API; solve_scenario's JSON is 1-based, as the CLI's.
 #include "ftforce/ftforce.hpp"
 #include "ftforce/analysis.hpp"
+#include "ftforce/dh_table.hpp"
+#include "ftforce/limits.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/simulation.hpp"
 #include "ftforce/sweep.hpp"
 #include "ftforce/urdf.hpp"
 
+#include "../src/suggest.hpp"  // "did you mean" for a row's keys, as the scenario reader suggests
 #include "../src/text.hpp"  // how names are quoted in messages, as the library quotes them
 
 #include <pybind11/numpy.h>
@@ -23,6 +26,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -271,6 +275,109 @@ Cooperation make_state(const Solver& solver, py::handle q, py::handle manipulato
   return c;
 }
 
+double number(py::handle object, const std::string& name) {
+  try {
+    if (py::isinstance<py::str>(object) || py::isinstance<py::bool_>(object)) throw py::cast_error();
+    return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(object)));
+  } catch (py::error_already_set&) {
+  } catch (py::cast_error&) {
+  }
+  value_error(name + ": expected a number");
+}
+
+// ---- limits ----------------------------------------------------------------------------------
+
+// A number read for a limit or a DH row: not text, not a bool, not NaN, and an infinity only
+// where `allowed` says (ftforce/number.hpp, the scenario reader's messages).
+double checked_number(py::handle object, const std::string& name, AllowedInfinity allowed) {
+  const double value = number(object, name);
+  const std::string problem = finite_problem(value, allowed);
+  if (!problem.empty()) value_error(name + ": " + problem);
+  return value;
+}
+
+// A limit given to Python, as limits::read asks for it (ftforce/limits.hpp, the one grammar of
+// the scenario file's limits): the word "none"; a number (the symmetric limit of every entry);
+// a dict {"min": ..., "max": ...} or a pair (min, max), each side a number or an array of one
+// value per entry. `expected` is the message for a value of another shape.
+class PyLimit final : public limits::Value {
+ public:
+  PyLimit(py::handle object, std::string name, std::string expected, bool side = false)
+      : object_(py::reinterpret_borrow<py::object>(object)),
+        name_(std::move(name)),
+        expected_(std::move(expected)),
+        side_(side) {}
+
+  limits::Shape shape() override {
+    if (py::isinstance<py::str>(object_)) {
+      return !side_ && object_.cast<std::string>() == "none" ? limits::Shape::NoneWord : limits::Shape::Other;
+    }
+    if (py::isinstance<py::dict>(object_)) return side_ ? limits::Shape::Other : limits::Shape::Map;
+    if (py::isinstance<py::bool_>(object_)) return limits::Shape::Other;
+    if (py::isinstance<py::array>(object_)) {
+      const py::array a = py::reinterpret_borrow<py::array>(object_);
+      if (a.ndim() == 0) return limits::Shape::Number;
+      if (side_) return limits::Shape::List;
+      return a.ndim() == 1 && a.shape(0) == 2 ? limits::Shape::Map : limits::Shape::Other;
+    }
+    if (py::isinstance<py::sequence>(object_)) {
+      if (side_) return limits::Shape::List;
+      return py::len(object_) == 2 ? limits::Shape::Map : limits::Shape::Other;
+    }
+    if (py::isinstance<py::float_>(object_) || py::isinstance<py::int_>(object_) || py::hasattr(object_, "__float__")) {
+      return limits::Shape::Number;
+    }
+    return limits::Shape::Other;
+  }
+  void check_sides() override {
+    if (!py::isinstance<py::dict>(object_)) return;  // a pair has two sides and nothing else
+    for (auto [key, value] : object_.cast<py::dict>()) {
+      const std::string name = py::str(key);
+      if (name != "min" && name != "max") value_error(name_ + "." + name + ": unknown key (expected min, max)");
+    }
+  }
+  std::unique_ptr<limits::Value> side(bool max, const std::string& hint) override {
+    const char* key = max ? "max" : "min";
+    if (py::isinstance<py::dict>(object_)) {
+      const py::dict map = object_.cast<py::dict>();
+      if (!map.contains(key)) value_error(name_ + "." + key + ": missing required key (" + hint + ")");
+      return std::make_unique<PyLimit>(map[key], name_ + "." + key, expected_, true);
+    }
+    const py::sequence pair = object_.cast<py::sequence>();
+    return std::make_unique<PyLimit>(pair[max ? 1 : 0], name_ + (max ? "[1]" : "[0]"), expected_, true);
+  }
+  double number(AllowedInfinity allowed) override { return checked_number(object_, name_, allowed); }
+  std::vector<double> numbers(std::size_t size, const std::string&, AllowedInfinity allowed) override {
+    const auto n = static_cast<py::ssize_t>(size);
+    const std::string shape = shape_text({n});
+    Array a = as_array(object_, name_, "() or " + shape);
+    std::vector<double> out(size);
+    // (A number on a side is the grammar's: limits::read asks for it by number().)
+    if (a.ndim() == 1 && a.shape(0) == n) {
+      for (py::ssize_t i = 0; i < n; ++i) {
+        const double value = a.at(i);
+        const std::string problem = finite_problem(value, allowed);
+        if (!problem.empty()) value_error(name_ + "[" + std::to_string(i) + "]: " + problem);
+        out[static_cast<std::size_t>(i)] = value;
+      }
+    } else {
+      value_error(name_ + ": expected a number or shape " + shape + ", got " + shape_of(a));
+    }
+    return out;
+  }
+  [[noreturn]] void fail(const std::string& problem) override { value_error(name_ + ": " + problem); }
+  [[noreturn]] void fail_entry(std::size_t index, const std::string& problem) override {
+    value_error(name_ + "[" + std::to_string(index) + "]: " + problem);
+  }
+  [[noreturn]] void fail_shape() override { value_error(name_ + ": " + expected_); }
+
+ private:
+  py::object object_;
+  std::string name_;
+  std::string expected_;
+  bool side_;
+};
+
 Solver make_solver(const Chain& chain, const std::vector<std::string>& components, py::object joints,
                    const std::string& frame, py::object torque_limits, py::object gravity, const std::string& prefer,
                    py::object weights, double rank_tolerance, double jump_tolerance, double tie_tolerance,
@@ -315,33 +422,22 @@ Solver make_solver(const Chain& chain, const std::vector<std::string>& component
   options.tie_tolerance = tie_tolerance;
   options.max_iterations = max_iterations;
   options.fast_paths = fast_paths;
-  if (py::isinstance<py::str>(torque_limits)) {
-    if (torque_limits.cast<std::string>() != "none") {
-      value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
+  if (!torque_limits.is_none()) {
+    // The scenario file's grammar of limits (ftforce/limits.hpp), in Python's syntax.
+    PyLimit value(torque_limits, "torque_limits",
+                  "expected None, \"none\", a number (symmetric, every task joint) or a pair (min, max)");
+    limits::Spec spec;
+    spec.size = static_cast<std::size_t>(nt);
+    for (int j : resolved.joints) spec.labels.push_back("joint " + std::to_string(j + 1));
+    spec.why = "one per task joint";
+    spec.side_unit = "N m per task joint";
+    const limits::Bounds bounds = limits::read(value, spec);
+    if (bounds.none) {
+      options.no_torque_limits = true;
+    } else {
+      options.torque_min = Eigen::Map<const Eigen::VectorXd>(bounds.min.data(), nt);
+      options.torque_max = Eigen::Map<const Eigen::VectorXd>(bounds.max.data(), nt);
     }
-    options.no_torque_limits = true;
-  } else if (!torque_limits.is_none()) {
-    py::sequence pair;
-    try {
-      pair = torque_limits.cast<py::sequence>();
-    } catch (py::cast_error&) {
-      value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
-    }
-    if (pair.size() != 2) value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
-    auto side = [&](py::handle object, const char* name) {
-      Array a = as_array(object, name, "() or " + shape_text({nt}));
-      TaskJointVector v(nt);
-      if (a.ndim() == 0) {
-        v.setConstant(*a.data());
-      } else if (a.ndim() == 1 && a.shape(0) == nt) {
-        v = Eigen::Map<const Eigen::VectorXd>(a.data(), nt);
-      } else {
-        value_error(std::string(name) + ": expected a number or shape " + shape_text({nt}) + ", got " + shape_of(a));
-      }
-      return v;
-    };
-    options.torque_min = side(pair[0], "torque_limits[0]");
-    options.torque_max = side(pair[1], "torque_limits[1]");
   }
   return Solver(chain, task, options);
 }
@@ -515,16 +611,123 @@ JointType joint_type_arg(const std::string& name, const std::string& where) {
   value_error(where + ".type: '" + name + "' is not one of: revolute, prismatic");
 }
 
-double number(py::handle object, const std::string& name) {
-  try {
-    if (py::isinstance<py::str>(object) || py::isinstance<py::bool_>(object)) throw py::cast_error();
-    return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(object)));
-  } catch (py::error_already_set&) {
-  } catch (py::cast_error&) {
-  }
-  value_error(name + ": expected a number");
+// The keys a Python row takes beyond the scenario file's (dh_table::row_keys()): the legacy
+// torque_min / torque_max (one torque_limit {min, max} by the same grammar) and the inertia.
+const std::vector<std::string>& python_row_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out = dh_table::row_keys();
+    for (const char* extra : {"torque_min", "torque_max", "inertia"}) out.emplace_back(extra);
+    return out;
+  }();
+  return keys;
 }
 
+// One row of ftforce.dh, as the DH table's checks ask for it (ftforce/dh_table.hpp): the
+// same checks and problem texts as an inline joint of a scenario file, at "rows[i].key". A
+// row is a dict of the file's keys (`type` defaults to revolute) or [a, alpha, d, offset] of
+// a revolute joint.
+class PyDhRow final : public dh_table::Row {
+ public:
+  PyDhRow(py::handle row, std::string where) : where_(std::move(where)) {
+    if (py::isinstance<py::dict>(row)) {
+      dict_ = row.cast<py::dict>();
+      for (auto item : dict_) {
+        const std::string key = py::str(item.first);
+        if (std::find(python_row_keys().begin(), python_row_keys().end(), key) == python_row_keys().end()) {
+          value_error(where_ + "." + key + ": unknown key " +
+                      detail::choices_hint(key, python_row_keys(), "expected one of"));
+        }
+      }
+      return;
+    }
+    Array a = as_array(row, where_, "(4,) [a, alpha, d, offset] or a dict");
+    if (a.ndim() != 1 || a.shape(0) != 4) {
+      value_error(where_ + ": expected shape (4,) [a, alpha, d, offset] or a dict, got " + shape_of(a));
+    }
+    const char* names[] = {"a", "alpha", "d", "offset"};
+    for (py::ssize_t i = 0; i < 4; ++i) dict_[names[i]] = py::float_(a.at(i));
+  }
+  bool has(std::string_view key) override {
+    if (key == "torque_limit") return contains("torque_limit") || contains("torque_min") || contains("torque_max");
+    return contains(key);
+  }
+  JointType type() override {
+    if (!contains("type")) return JointType::Revolute;
+    return joint_type_arg(py::str(at("type")), where_);
+  }
+  double number(std::string_view key, const std::string& hint, AllowedInfinity allowed) override {
+    if (!contains(key)) {
+      value_error(field(key) + ": missing required key" + (hint.empty() ? std::string() : " (" + hint + ")"));
+    }
+    return checked_number(at(key), field(key), allowed);
+  }
+  std::string name(std::string_view key) override {
+    const py::object value = at(key);
+    if (!py::isinstance<py::str>(value) || py::len(value) == 0) value_error(field(key) + ": expected a joint name");
+    return value.cast<std::string>();
+  }
+  Eigen::Vector3d vector3(std::string_view key, const std::string&) override {
+    Array a = vector_arg(at(key), field(key), 3);
+    Eigen::Vector3d out;
+    for (py::ssize_t i = 0; i < 3; ++i) {
+      const std::string problem = finite_problem(a.at(i), AllowedInfinity::None);
+      if (!problem.empty()) value_error(field(key) + "[" + std::to_string(i) + "]: " + problem);
+      out[i] = a.at(i);
+    }
+    return out;
+  }
+  std::unique_ptr<limits::Value> limit(std::string_view) override {
+    const std::string expected = "expected a number (symmetric limit), a pair (min, max) or {\"min\": ..., \"max\": ...}";
+    const bool apart = contains("torque_min") || contains("torque_max");
+    if (contains("torque_limit")) {
+      if (apart) value_error(field("torque_limit") + ": give torque_limit or torque_min / torque_max, not both");
+      return std::make_unique<PyLimit>(at("torque_limit"), field("torque_limit"), expected);
+    }
+    // torque_min / torque_max: the {min, max} form, an absent side unbounded.
+    py::dict sides;
+    sides["min"] = contains("torque_min") ? at("torque_min") : py::float_(-kInf);
+    sides["max"] = contains("torque_max") ? at("torque_max") : py::float_(kInf);
+    return std::make_unique<PyLimit>(sides, where_ + ".torque_min/torque_max", expected);
+  }
+  void extend(Joint& joint) override {
+    if (!contains("inertia")) return;
+    if (!joint.inertial) fail("inertia", "an inertia needs the link's mass (add 'mass')");
+    Array a = as_array(at("inertia"), field("inertia"), "(3, 3)");
+    if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
+      value_error(field("inertia") + ": expected shape (3, 3), got " + shape_of(a));
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) joint.inertial->inertia(i, j) = a.at(i, j);
+  }
+  [[noreturn]] void fail(std::string_view key, const std::string& problem) override {
+    value_error(field(key) + ": " + problem);
+  }
+  [[noreturn]] void fail_row(const std::string& problem) override { value_error(where_ + ": " + problem); }
+
+ private:
+  bool contains(std::string_view key) const { return dict_.contains(py::str(std::string(key))); }
+  py::object at(std::string_view key) const { return dict_[py::str(std::string(key))]; }
+  std::string field(std::string_view key) const { return where_ + "." + std::string(key); }
+  py::dict dict_;
+  std::string where_;
+};
+
+class PyDhTable final : public dh_table::Table {
+ public:
+  explicit PyDhTable(py::handle rows) {
+    for (py::handle row : py::iter(rows)) rows_.append(row);
+  }
+  std::size_t size() override { return py::len(rows_); }
+  std::unique_ptr<dh_table::Row> row(std::size_t i) override {
+    return std::make_unique<PyDhRow>(rows_[i], "rows[" + std::to_string(i) + "]");
+  }
+  [[noreturn]] void fail(const std::string& problem) override { value_error("rows: " + problem); }
+
+ private:
+  py::list rows_;
+};
+
+// ftforce.dh: the scenario file's inline DH table (dh_table::read_table), angles in rad.
 Chain make_dh(py::object rows, const std::string& convention, const std::string& name, py::object base,
               py::object tool) {
   DhConvention conv = DhConvention::Standard;
@@ -533,86 +736,11 @@ Chain make_dh(py::object rows, const std::string& convention, const std::string&
   } else if (convention != "standard") {
     value_error("convention: '" + convention + "' is not one of: standard, modified");
   }
-  std::vector<DhRow> table;
-  struct Extra {
-    std::string name;
-    double q_min = -kInf, q_max = kInf, torque_min = -kInf, torque_max = kInf;
-    std::optional<Inertial> inertial;
-  };
-  std::vector<Extra> extras;
-  std::size_t index = 0;
-  for (py::handle row : py::iter(rows)) {
-    const std::string where = "rows[" + std::to_string(index) + "]";
-    DhRow r;
-    Extra e;
-    if (py::isinstance<py::dict>(row)) {
-      for (auto [key_obj, value] : row.cast<py::dict>()) {
-        const std::string key = py::str(key_obj);
-        const std::string field = where + "." + key;
-        if (key == "a") r.a = number(value, field);
-        else if (key == "alpha") r.alpha = number(value, field);
-        else if (key == "d") r.d = number(value, field);
-        else if (key == "theta") r.theta = number(value, field);
-        else if (key == "offset") r.offset = number(value, field);
-        else if (key == "type") r.type = joint_type_arg(py::str(value), where);
-        else if (key == "name") e.name = py::str(value);
-        else if (key == "q_min") e.q_min = number(value, field);
-        else if (key == "q_max") e.q_max = number(value, field);
-        else if (key == "torque_min") e.torque_min = number(value, field);
-        else if (key == "torque_max") e.torque_max = number(value, field);
-        else if (key == "torque_limit") {
-          const double limit = number(value, field);
-          e.torque_min = -limit;
-          e.torque_max = limit;
-        } else if (key == "mass") {
-          if (!e.inertial) e.inertial = Inertial{};
-          e.inertial->mass = number(value, field);
-        } else if (key == "com") {
-          if (!e.inertial) e.inertial = Inertial{};
-          Array a = vector_arg(value, field, 3);
-          e.inertial->com = Eigen::Map<const Eigen::Vector3d>(a.data());
-        } else if (key == "inertia") {
-          if (!e.inertial) e.inertial = Inertial{};
-          Array a = as_array(value, field, "(3, 3)");
-          if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
-            value_error(field + ": expected shape (3, 3), got " + shape_of(a));
-          }
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) e.inertial->inertia(i, j) = a.at(i, j);
-        } else {
-          value_error(field + ": unknown key (expected a, alpha, d, theta, offset, type, name, q_min, q_max, "
-                      "torque_min, torque_max, torque_limit, mass, com, inertia)");
-        }
-      }
-    } else {
-      Array a = as_array(row, where, "(4,) [a, alpha, d, offset] or a dict");
-      if (a.ndim() != 1 || a.shape(0) != 4) {
-        value_error(where + ": expected shape (4,) [a, alpha, d, offset] or a dict, got " + shape_of(a));
-      }
-      r.a = a.at(0);
-      r.alpha = a.at(1);
-      r.d = a.at(2);
-      r.offset = a.at(3);
-    }
-    table.push_back(r);
-    extras.push_back(e);
-    ++index;
-  }
   const Transform b = base.is_none() ? Transform::Identity() : transform_arg(base, "base");
   const Transform t = tool.is_none() ? Transform::Identity() : transform_arg(tool, "tool");
-  const std::string description = std::string(to_string(conv)) + " DH table from Python";
-  const Chain plain = conv == DhConvention::Standard ? dh::standard(name, table, b, t, description)
-                                                     : dh::modified(name, table, b, t, description);
-  std::vector<Joint> joints = plain.joints();
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    if (!extras[i].name.empty()) joints[i].name = extras[i].name;
-    joints[i].q_min = extras[i].q_min;
-    joints[i].q_max = extras[i].q_max;
-    joints[i].torque_min = extras[i].torque_min;
-    joints[i].torque_max = extras[i].torque_max;
-    joints[i].inertial = extras[i].inertial;
-  }
-  return Chain(name, std::move(joints), b, t, description);
+  PyDhTable table(rows);
+  return dh_table::read_table(table, conv, dh_table::AngleUnit{.factor = 1.0, .name = "rad"}, name, b, t,
+                              std::string(to_string(conv)) + " DH table from Python");
 }
 
 [[noreturn]] void file_error(const std::string& path, const std::string& message) {
@@ -707,7 +835,7 @@ py::object fault_table(const Scenario& scenario, py::object up_to, bool strict) 
       value_error("up_to: expected None or a whole number");
     }
     try {
-      copy.faults = analysis::fault_sets_up_to(copy.task.joints, k);
+      copy.faults = fault_sets_up_to(copy.task.joints, k);
     } catch (const std::invalid_argument& e) {
       value_error(std::string("--up-to: ") + e.what());  // the CLI's message
     }
@@ -941,7 +1069,9 @@ PYBIND11_MODULE(_core, m) {
         "theta (rad, fixed angle of a prismatic joint), offset (rad or m), type ('revolute' | 'prismatic'), "
         "and optionally name, q_min, q_max, torque_limit or torque_min/torque_max, mass (kg), com (3,) (m), "
         "inertia (3, 3) (kg m^2); or 4 numbers [a, alpha, d, offset] of a revolute joint. convention: "
-        "'standard' (distal, Corke) or 'modified' (Craig: a and alpha are a_{i-1}, alpha_{i-1}).");
+        "'standard' (distal, Corke) or 'modified' (Craig: a and alpha are a_{i-1}, alpha_{i-1}). Each row is "
+        "checked as a scenario file's inline joint, with the same messages (a revolute joint's theta, a "
+        "prismatic joint's d, mass on every link or none, ...).");
 
   // ---- Result
   py::class_<PyResult>(m, "Result",
