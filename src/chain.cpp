@@ -144,6 +144,46 @@ Chain Chain::with_tool(const Transform& tool) const {
   return copy;
 }
 
+Transform xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
+  if (!xyz.allFinite()) throw std::invalid_argument("xyz has a value that is not finite");
+  if (!rpy.allFinite()) throw std::invalid_argument("rpy has a value that is not finite");
+  Transform t = Transform::Identity();
+  t.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  t.translation() = xyz;
+  return t;
+}
+
+Chain Chain::with_tool(const Tool& tool) const {
+  if (!rigid_transform(tool.offset)) fail(name_, "tool offset", "is not a finite rigid transform");
+  if (!std::isfinite(tool.mass) || tool.mass < 0.0) fail(name_, "tool payload mass", "must be finite and >= 0");
+  if (!tool.com.allFinite()) fail(name_, "tool payload centre of mass", "is not finite");
+  Chain copy = *this;
+  copy.tool_ = tool_ * tool.offset;
+  if (tool.mass > 0.0) {
+    if (!has_inertials()) {
+      fail(name_, "tool payload",
+           "needs the link inertials, which this model lacks: its gravity torque would leave out the arm's weight");
+    }
+    // A point mass rigid with the last link: merged by mass-weighted centre of mass and the
+    // parallel-axis theorem, as a URDF's fixed child links are.
+    Inertial& last = *copy.joints_.back().inertial;
+    const Eigen::Vector3d at = copy.tool_ * tool.com;  // in the last link frame
+    const double mass = last.mass + tool.mass;
+    const Eigen::Vector3d com = (last.mass * last.com + tool.mass * at) / mass;
+    const auto shift = [&](double m, const Eigen::Vector3d& c) {
+      const Eigen::Vector3d d = c - com;
+      return Eigen::Matrix3d(m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
+    };
+    last.inertia = last.inertia + shift(last.mass, last.com) + shift(tool.mass, at);
+    last.mass = mass;
+    last.com = com;
+  }
+  return copy;
+}
+
 Chain Chain::with_base(const Transform& base) const {
   Chain copy = *this;
   if (!rigid_transform(base)) fail(name_, "base", "is not a finite rigid transform");

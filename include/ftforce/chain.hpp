@@ -58,6 +58,22 @@ struct Joint {
   [[nodiscard]] bool has_torque_limits() const noexcept;
 };
 
+/// A tool mounted on a chain's tool frame (the flange, or a URDF tip): where its tool centre
+/// point (TCP) is and what it carries. Chain::with_tool(const Tool&) applies it.
+struct Tool {
+  /// The TCP in the chain's tool frame. xyz_rpy() builds it from a URDF-style origin.
+  Transform offset = Transform::Identity();
+  /// Payload mass, kg, >= 0: the tool and whatever it holds, as one rigid body.
+  double mass = 0.0;
+  /// The payload's centre of mass in the TCP frame, m.
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+};
+
+/// A rigid transform from a translation (m) and roll, pitch, yaw (rad), fixed-axis X-Y-Z as
+/// URDF's <origin rpy>: R = Rz(yaw) Ry(pitch) Rx(roll). Throws std::invalid_argument on a
+/// value that is not finite.
+[[nodiscard]] Transform xyz_rpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
+
 /// One row of a DH table. For DhConvention::Standard the fields are (a_i, alpha_i, d_i);
 /// for Modified they are (a_{i-1}, alpha_{i-1}, d_i), as Craig lists them.
 /// For a revolute joint theta = q + offset and d is fixed; for a prismatic one
@@ -102,8 +118,15 @@ class Chain {
   /// 0-based index of the joint with this name, or -1.
   [[nodiscard]] int joint_index(const std::string& joint_name) const noexcept;
 
-  /// A copy with another tool transform (chains are immutable; this is how a TCP is added).
+  /// A copy with another tool transform (chains are immutable; this replaces the TCP).
   [[nodiscard]] Chain with_tool(const Transform& tool) const;
+  /// A copy with `tool` mounted on the current tool frame: the new tool frame (the task
+  /// frame `tool`, the TCP) is tool() * tool.offset, and the payload joins the last link's
+  /// inertial as a point mass (rigidly attached, so the gravity torque, and any dynamics
+  /// built from the inertials, include it). A payload with mass > 0 needs every link's
+  /// inertial (has_inertials()): without them the arm's own weight would be left out of the
+  /// gravity torque, and the payload with it. Throws std::invalid_argument naming the field.
+  [[nodiscard]] Chain with_tool(const Tool& tool) const;
   /// A copy with another base transform.
   [[nodiscard]] Chain with_base(const Transform& base) const;
   /// A copy with another gravity vector (base frame, m/s^2).
