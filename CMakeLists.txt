@@ -66,6 +66,7 @@ add_library(ftforce
   src/chain.cpp
   src/robots.cpp
   src/kinematics.cpp
+  src/ik.cpp
   src/task_fault.cpp
   src/bvls.cpp
   src/solver.cpp

@@ -4,6 +4,7 @@
 #include "ftforce/bundled.hpp"
 #include "ftforce/chain.hpp"
 #include "ftforce/fault.hpp"
+#include "ftforce/ik.hpp"
 #include "ftforce/kinematics.hpp"
 #include "ftforce/robots.hpp"
 #include "ftforce/solver.hpp"
