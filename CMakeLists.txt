@@ -67,6 +67,7 @@ add_library(ftforce
   src/robots.cpp
   src/kinematics.cpp
   src/ik.cpp
+  src/cartesian.cpp
   src/task_fault.cpp
   src/bvls.cpp
   src/solver.cpp
@@ -114,6 +115,7 @@ add_executable(ftforce_cli
   apps/ftforce/cmd_faults.cpp
   apps/ftforce/cmd_sweep.cpp
   apps/ftforce/cmd_simulate.cpp
+  apps/ftforce/cmd_ik.cpp
 )
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -62,6 +62,8 @@ void register_faults(CLI::App& app, CommandRunner& run);
 void register_sweep(CLI::App& app, CommandRunner& run);
 /// `ftforce simulate`: the scenario's fault in time (MuJoCo), docs/simulation.md.
 void register_simulate(CLI::App& app, CommandRunner& run);
+/// `ftforce ik`: inverse kinematics of one pose or a CSV of poses (cmd_ik.cpp).
+void register_ik(CLI::App& app, CommandRunner& run);
 
 // --- the robot a subcommand works on --------------------------------------------------------------
 /// Where "the robot" comes from: --robot NAME (a built-in model) or --urdf PATH

@@ -36,6 +36,7 @@ using ftforce::cli::CommandRunner;
 void register_all(CLI::App& app, CommandRunner& run) {
   ftforce::cli::register_robots(app, run);
   ftforce::cli::register_kinematics(app, run);
+  ftforce::cli::register_ik(app, run);
   ftforce::cli::register_solve(app, run);
   ftforce::cli::register_paper(app, run);
   ftforce::cli::register_faults(app, run);
