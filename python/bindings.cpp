@@ -5,6 +5,8 @@
 // Joints are 0-based here as in the C++ API; solve_scenario's JSON is 1-based, as the CLI's.
 #include "ftforce/ftforce.hpp"
 #include "ftforce/analysis.hpp"
+#include "ftforce/cartesian.hpp"
+#include "ftforce/ik.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/simulation.hpp"
@@ -773,6 +775,181 @@ std::pair<std::string, std::string> simulate_text(const Scenario& scenario) {
   return {sim::to_csv(outcome), sim::summary_json(outcome)};
 }
 
+
+// ---- inverse kinematics (ik.hpp, cartesian.hpp) ------------------------------------------------
+
+py::handle ik_status_type;  // ftforce.IkStatus (an enum.IntEnum), set at import
+
+IkOptions ik_options(bool position_only, double position_tolerance, double orientation_tolerance, double time_budget,
+                     int max_attempts, int max_iterations, std::uint64_t seed) {
+  IkOptions o;
+  o.mode = position_only ? IkMode::Position : IkMode::Pose;
+  o.position_tolerance = position_tolerance;
+  o.orientation_tolerance = orientation_tolerance;
+  o.time_budget = time_budget;
+  o.max_attempts = max_attempts;
+  o.max_iterations = max_iterations;
+  o.seed = seed;
+  return o;
+}
+
+// One target from a row of `width` numbers: x, y, z[, qx, qy, qz, qw] (m, unit quaternion).
+Transform target_row(const double* v, py::ssize_t width, const std::string& name) {
+  for (py::ssize_t i = 0; i < width; ++i) {
+    if (!std::isfinite(v[i])) value_error(name + ": a value is not finite");
+  }
+  const Eigen::Quaterniond q = width == 7 ? cartesian::unit_quaternion(v[3], v[4], v[5], v[6], name + " qx, qy, qz, qw")
+                                          : Eigen::Quaterniond::Identity();
+  return cartesian::pose(Eigen::Vector3d(v[0], v[1], v[2]), q);
+}
+
+// The targets of `poses`: a (4, 4) transform, a row (7,) [x, y, z, qx, qy, qz, qw] or (3,)
+// (position only), or N such rows (N, 7) / (N, 3); `single` says which was given.
+std::vector<Transform> targets_arg(py::handle poses, bool position_only, bool& single) {
+  const py::ssize_t width = position_only ? 3 : 7;
+  const std::string expected = position_only ? "(3,) or (N, 3) [x, y, z]" : "(7,) or (N, 7) [x, y, z, qx, qy, qz, qw], or (4, 4)";
+  Array a = as_array(poses, "pose", expected);
+  std::vector<Transform> out;
+  single = true;
+  if (a.ndim() == 2 && a.shape(0) == 4 && a.shape(1) == 4) {
+    out.push_back(transform_arg(poses, "pose"));
+    single = true;
+    return out;
+  }
+  if (a.ndim() == 1 && a.shape(0) == width) {
+    out.push_back(target_row(a.data(), width, "pose"));
+    return out;
+  }
+  if (a.ndim() == 2 && a.shape(1) == width) {
+    single = false;
+    for (py::ssize_t k = 0; k < a.shape(0); ++k) {
+      out.push_back(target_row(a.data() + k * width, width, "pose " + std::to_string(k)));
+    }
+    return out;
+  }
+  value_error("pose: expected shape " + expected + ", got " + shape_of(a));
+}
+
+std::vector<Eigen::VectorXd> seeds_arg(const Chain& chain, py::handle q_seed, std::size_t count) {
+  std::vector<Eigen::VectorXd> seeds;
+  if (q_seed.is_none()) return seeds;
+  const py::ssize_t n = chain.dof();
+  Rows rows = rows_arg(q_seed, "q_seed", static_cast<py::ssize_t>(count), n, true);
+  const std::size_t k = rows.broadcast ? 1 : count;
+  for (std::size_t i = 0; i < k; ++i) {
+    seeds.push_back(Eigen::Map<const Eigen::VectorXd>(rows.row(static_cast<py::ssize_t>(i), n), n));
+    if (!seeds.back().allFinite()) value_error("q_seed: a value is not finite");
+  }
+  return seeds;
+}
+
+py::object ik_result_object(const Chain& chain, const IkResult& r);
+
+// Solves in chunks with the GIL released; a pending Python signal between chunks stops and raises.
+std::vector<IkResult> ik_solve_all(const Chain& chain, const IkOptions& options, const std::vector<Transform>& targets,
+                                   const std::vector<Eigen::VectorXd>& seeds, int threads) {
+  std::vector<IkResult> results;
+  results.reserve(targets.size());
+  const std::size_t chunk = 512;
+  for (std::size_t begin = 0; begin < targets.size(); begin += chunk) {
+    const std::size_t end = std::min(targets.size(), begin + chunk);
+    const std::vector<Transform> part(targets.begin() + static_cast<std::ptrdiff_t>(begin),
+                                      targets.begin() + static_cast<std::ptrdiff_t>(end));
+    std::vector<Eigen::VectorXd> part_seeds = seeds;
+    if (seeds.size() > 1) {
+      part_seeds.assign(seeds.begin() + static_cast<std::ptrdiff_t>(begin), seeds.begin() + static_cast<std::ptrdiff_t>(end));
+    }
+    std::vector<IkResult> solved;
+    {
+      py::gil_scoped_release release;
+      solved = cartesian::solve_all(chain, options, part, part_seeds, threads);
+    }
+    results.insert(results.end(), solved.begin(), solved.end());
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  return results;
+}
+
+py::object ik(const Chain& chain, py::handle poses, py::handle q_seed, bool position_only, double position_tolerance,
+              double orientation_tolerance, double time_budget, int max_attempts, int max_iterations, std::uint64_t seed,
+              int threads) {
+  if (threads < 0) value_error("threads: must be >= 0 (0: the machine's cores)");
+  const IkOptions options = ik_options(position_only, position_tolerance, orientation_tolerance, time_budget,
+                                       max_attempts, max_iterations, seed);
+  bool single = false;
+  const std::vector<Transform> targets = targets_arg(poses, position_only, single);
+  const std::vector<Eigen::VectorXd> seeds = seeds_arg(chain, q_seed, single ? 1 : targets.size());
+  const std::vector<IkResult> results = ik_solve_all(chain, options, targets, seeds, threads);
+  if (single) return ik_result_object(chain, results.front());
+  const auto count = static_cast<py::ssize_t>(results.size());
+  const py::ssize_t n = chain.dof();
+  py::array_t<double> q({count, n}), best({count, n});
+  py::array_t<double> position({count}), orientation({count});
+  py::array_t<long> iterations({count}), attempts({count}), status({count});
+  py::array_t<bool> ok({count});
+  py::list names;
+  auto vq = q.mutable_unchecked<2>();
+  auto vb = best.mutable_unchecked<2>();
+  for (py::ssize_t k = 0; k < count; ++k) {
+    const IkResult& r = results[static_cast<std::size_t>(k)];
+    const bool reached = r.status == IkStatus::Ok;
+    for (py::ssize_t j = 0; j < n; ++j) {
+      vb(k, j) = r.q[j];
+      vq(k, j) = reached ? r.q[j] : kNaN;
+    }
+    position.mutable_at(k) = r.position_error;
+    orientation.mutable_at(k) = r.orientation_error;
+    iterations.mutable_at(k) = r.iterations;
+    attempts.mutable_at(k) = r.attempts;
+    status.mutable_at(k) = static_cast<long>(r.status);
+    ok.mutable_at(k) = reached;
+    names.append(to_string(r.status));
+  }
+  py::dict out;
+  out["status"] = py::module_::import("numpy").attr("array")(names);
+  out["ok"] = ok;
+  out["q"] = q;
+  out["best_q"] = best;
+  out["position_error"] = position;
+  out["orientation_error"] = orientation;
+  out["iterations"] = iterations;
+  out["attempts"] = attempts;
+  return out;
+}
+
+Tool make_tool(py::handle offset, py::handle xyz, py::handle rpy, double mass, py::handle com) {
+  Tool tool;
+  if (!offset.is_none()) {
+    if (!xyz.is_none() || !rpy.is_none()) value_error("Tool: give offset (4, 4) or xyz/rpy, not both");
+    tool.offset = transform_arg(offset, "offset");
+  } else {
+    Eigen::Vector3d t = Eigen::Vector3d::Zero(), r = Eigen::Vector3d::Zero();
+    if (!xyz.is_none()) t = Eigen::Map<const Eigen::Vector3d>(vector_arg(xyz, "xyz", 3).data());
+    if (!rpy.is_none()) r = Eigen::Map<const Eigen::Vector3d>(vector_arg(rpy, "rpy", 3).data());
+    tool.offset = xyz_rpy(t, r);
+  }
+  if (!std::isfinite(mass) || mass < 0.0) value_error("Tool: mass must be finite and >= 0 (kg)");
+  tool.mass = mass;
+  if (!com.is_none()) {
+    tool.com = Eigen::Map<const Eigen::Vector3d>(vector_arg(com, "com", 3).data());
+    if (!tool.com.allFinite()) value_error("Tool: com has a value that is not finite");
+  }
+  return tool;
+}
+
+py::object ik_result_object(const Chain& chain, const IkResult& r) {
+  py::dict d;
+  d["status"] = ik_status_type(static_cast<int>(r.status));
+  d["q"] = to_numpy(r.q, chain.dof());
+  d["position_error"] = r.position_error;
+  d["orientation_error"] = r.orientation_error;
+  d["iterations"] = r.iterations;
+  d["attempts"] = r.attempts;
+  d["budget_spent"] = r.budget_spent;
+  d["beyond_reach"] = r.beyond_reach;
+  return py::module_::import("types").attr("SimpleNamespace")(**d);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -842,8 +1019,15 @@ PYBIND11_MODULE(_core, m) {
                              "World (base) frame to the frame before joint 0, shape (4, 4).")
       .def_property_readonly("tool", [](const Chain& c) { return transform_numpy(c.tool()); },
                              "Last link frame to the tool frame, shape (4, 4).")
-      .def("with_tool", [](const Chain& c, py::object t) { return c.with_tool(transform_arg(t, "tool")); },
-           py::arg("tool"), "A copy with another tool transform (4, 4): how a TCP is added.")
+      .def(
+          "with_tool",
+          [](const Chain& c, py::object t) {
+            if (py::isinstance<Tool>(t)) return c.with_tool(t.cast<Tool>());
+            return c.with_tool(transform_arg(t, "tool"));
+          },
+          py::arg("tool"),
+          "A copy with a tool: a Tool mounts its TCP offset on the current tool frame and adds its payload to "
+          "the last link (the gravity torque includes it); a (4, 4) transform replaces the tool transform.")
       .def("with_base", [](const Chain& c, py::object t) { return c.with_base(transform_arg(t, "base")); },
            py::arg("base"), "A copy with another base transform (4, 4).")
       .def(
@@ -894,6 +1078,114 @@ PYBIND11_MODULE(_core, m) {
         "and optionally name, q_min, q_max, torque_limit or torque_min/torque_max, mass (kg), com (3,) (m), "
         "inertia (3, 3) (kg m^2); or 4 numbers [a, alpha, d, offset] of a revolute joint. convention: "
         "'standard' (distal, Corke) or 'modified' (Craig: a and alpha are a_{i-1}, alpha_{i-1}).");
+
+
+  // ---- Tool and inverse kinematics
+  {
+    py::list members;
+    members.append(py::make_tuple("InvalidInput", -1));
+    members.append(py::make_tuple("Ok", 0));
+    members.append(py::make_tuple("NotReached", 1));
+    py::object st = py::module_::import("enum").attr("IntEnum")("IkStatus", members, py::arg("module") = "ftforce");
+    st.attr("__doc__") =
+        "Outcome of an inverse kinematics solve (C++ ftforce::IkStatus): Ok = 0 (the TCP is within both tolerances "
+        "of the target, by forward kinematics at q), NotReached = 1 (no attempt reached it within the budget; q is "
+        "the best found), InvalidInput = -1 (a target or seed that is not finite, a held joint outside the chain "
+        "or its limits).";
+    m.attr("IkStatus") = st;
+    ik_status_type = st;
+    ik_status_type.inc_ref();
+  }
+  py::class_<Tool>(m, "Tool",
+                   "A tool on a chain's tool frame (C++ ftforce::Tool): the TCP offset and the payload it carries. "
+                   "Tool(xyz=(3,), rpy=(3,), mass=0.0, com=(3,)) or Tool(offset=(4, 4), ...): xyz in m, rpy in rad "
+                   "(fixed axes X-Y-Z, as URDF), mass in kg, com (the payload's centre of mass) in m in the TCP frame. "
+                   "Chain.with_tool(tool) mounts it.")
+      .def(py::init(&make_tool), py::arg("offset") = py::none(), py::arg("xyz") = py::none(),
+           py::arg("rpy") = py::none(), py::arg("mass") = 0.0, py::arg("com") = py::none())
+      .def_property_readonly("offset", [](const Tool& t) { return transform_numpy(t.offset); },
+                             "The TCP in the chain's tool frame, shape (4, 4).")
+      .def_property_readonly("mass", [](const Tool& t) { return t.mass; }, "Payload mass, kg.")
+      .def_property_readonly("com", [](const Tool& t) { return to_numpy(t.com); },
+                             "Payload centre of mass in the TCP frame, shape (3,), m.")
+      .def("__repr__", [](const Tool& t) {
+        std::ostringstream out;
+        out << "<ftforce.Tool offset xyz [" << t.offset.translation().transpose() << "], mass " << t.mass << " kg>";
+        return out.str();
+      });
+
+  py::class_<IkSolver>(m, "IkSolver",
+                       "Inverse kinematics for one chain (C++ ftforce::IkSolver): damped least squares within the "
+                       "joint limits, from the seed, then seeded random restarts within the time budget. "
+                       "IkSolver(chain, position_only=False, position_tolerance=1e-9, orientation_tolerance=1e-9, "
+                       "time_budget=0.005, max_attempts=0, max_iterations=100, seed=1). A pose is a (4, 4) "
+                       "transform or [x, y, z, qx, qy, qz, qw] ([x, y, z] with position_only), base frame, m.")
+      .def(py::init([](const Chain& chain, bool position_only, double pt, double ot, double budget, int attempts,
+                       int iterations, std::uint64_t seed) {
+             return IkSolver(chain, ik_options(position_only, pt, ot, budget, attempts, iterations, seed));
+           }),
+           py::arg("chain"), py::arg("position_only") = false, py::arg("position_tolerance") = 1e-9,
+           py::arg("orientation_tolerance") = 1e-9, py::arg("time_budget") = 0.005, py::arg("max_attempts") = 0,
+           py::arg("max_iterations") = 100, py::arg("seed") = 1)
+      .def_property_readonly("chain", &IkSolver::chain, "The chain it solves for (a copy).")
+      .def_property_readonly("middle", [](const IkSolver& s) { return to_numpy(s.middle()); },
+                             "The default seed: the middle of the joint ranges, shape (n,).")
+      .def_property_readonly("reach", &IkSolver::reach,
+                             "Upper bound on the TCP's distance from the first joint's origin, m.")
+      .def(
+          "solve",
+          [](IkSolver& s, py::handle pose, py::handle q_seed, py::handle held) {
+            bool single = false;
+            const std::vector<Transform> t = targets_arg(pose, s.options().mode == IkMode::Position, single);
+            if (!single) value_error("pose: one pose here (ftforce.ik solves many)");
+            const Eigen::VectorXd seed = q_seed.is_none() ? Eigen::VectorXd(s.middle()) : q_arg(s.chain(), q_seed);
+            const FaultSet held_set = fault_set(held.is_none() ? std::vector<int>{} : joint_list(held, "held"));
+            IkResult r;
+            {
+              py::gil_scoped_release release;
+              s.solve(t.front(), seed, held_set, r);
+            }
+            return ik_result_object(s.chain(), r);
+          },
+          py::arg("pose"), py::arg("q_seed") = py::none(), py::arg("held") = py::none(),
+          "One solve: a SimpleNamespace(status (IkStatus), q (n,) (the answer, or the best found when not "
+          "reached; always within the limits), position_error (m), orientation_error (rad; NaN position-only), "
+          "iterations, attempts, budget_spent, beyond_reach). held: joints (0-based) kept at their q_seed values.")
+      .def(
+          "solve_distinct",
+          [](IkSolver& s, py::handle pose, py::handle q_seed, py::handle held, int max_solutions, double min_distance) {
+            bool single = false;
+            const std::vector<Transform> t = targets_arg(pose, s.options().mode == IkMode::Position, single);
+            if (!single) value_error("pose: one pose here");
+            if (max_solutions < 1 || max_solutions > 10000) value_error("max_solutions: must be in 1..10000");
+            const Eigen::VectorXd seed = q_seed.is_none() ? Eigen::VectorXd(s.middle()) : q_arg(s.chain(), q_seed);
+            const FaultSet held_set = fault_set(held.is_none() ? std::vector<int>{} : joint_list(held, "held"));
+            std::vector<IkResult> found(static_cast<std::size_t>(max_solutions));
+            int count = 0;
+            {
+              py::gil_scoped_release release;
+              count = s.solve_distinct(t.front(), seed, held_set, found, min_distance);
+            }
+            if (count < 0) value_error("solve_distinct: invalid input (a held joint outside the chain or its limits, or min_distance < 0)");
+            py::list out;
+            for (int k = 0; k < count; ++k) out.append(ik_result_object(s.chain(), found[static_cast<std::size_t>(k)]));
+            return out;
+          },
+          py::arg("pose"), py::arg("q_seed") = py::none(), py::arg("held") = py::none(), py::arg("max_solutions") = 8,
+          py::arg("min_distance") = 1e-3,
+          "Up to max_solutions answers that reach the pose, each farther than min_distance (max over the joints, "
+          "rad or m) from the others: a 6-joint arm's branches, points of a redundant arm's self-motion (hold a "
+          "joint with held). Spends the whole budget unless the list fills up. A list of the namespaces solve returns.");
+
+  m.def("ik", &ik, py::arg("chain"), py::arg("poses"), py::arg("q_seed") = py::none(), py::arg("position_only") = false,
+        py::arg("position_tolerance") = 1e-9, py::arg("orientation_tolerance") = 1e-9, py::arg("time_budget") = 0.005,
+        py::arg("max_attempts") = 0, py::arg("max_iterations") = 100, py::arg("seed") = 1, py::arg("threads") = 0,
+        "Inverse kinematics of one pose or many, as `ftforce ik`. poses: (4, 4), (7,) [x, y, z, qx, qy, qz, qw] or "
+        "(N, 7) (base frame, m, unit quaternions in ROS order); with position_only (3,) or (N, 3). q_seed: (n,) for "
+        "all or (N, n) per pose (default: the middle of the joint ranges). One pose gives what IkSolver.solve "
+        "gives; N poses a dict of arrays: status (str), ok (bool), q (N, n) (NaN rows where not reached), best_q, "
+        "position_error, orientation_error, iterations, attempts. Solved in C++ threads (threads=0: the machine's "
+        "cores) with the GIL released; the answers do not depend on the thread count.");
 
   // ---- Result
   py::class_<PyResult>(m, "Result",

@@ -24,6 +24,8 @@ from ._core import (  # noqa: F401  (re-exported API)
     MAX_DOF,
     MAX_TASK,
     Chain,
+    IkSolver,
+    IkStatus,
     Result,
     Scenario,
     ScenarioError,
@@ -31,8 +33,10 @@ from ._core import (  # noqa: F401  (re-exported API)
     Solver,
     Status,
     __version__,
+    Tool,
     dh,
     fault_table as _fault_table,
+    ik,
     load_scenario as _load_scenario,
     load_urdf as _load_urdf,
     robot,
@@ -44,6 +48,7 @@ __all__ = [
     "MAX_DOF", "MAX_TASK", "Chain", "Result", "Scenario", "ScenarioError", "Solver",
     "Status", "__version__", "dh", "load_scenario", "load_urdf", "robot", "robot_names",
     "solve_scenario", "fault_table", "sweep", "simulate", "SimulationError",
+    "Tool", "IkSolver", "IkStatus", "ik",
 ]
 
 

@@ -6,7 +6,8 @@ from typing import Any, Dict, Optional, Sequence, Tuple, Union
 from ._core import (MAX_DOF as MAX_DOF, MAX_TASK as MAX_TASK, Chain as Chain, Result as Result,
                     Scenario as Scenario, ScenarioError as ScenarioError, SimulationError as SimulationError,
                     Solver as Solver, Status as Status, __version__ as __version__, dh as dh,
-                    robot as robot, robot_names as robot_names)
+                    robot as robot, robot_names as robot_names, Tool as Tool, IkSolver as IkSolver,
+                    IkStatus as IkStatus, IkResult as IkResult, ik as ik)
 
 PathLike = Union[str, os.PathLike]
 
