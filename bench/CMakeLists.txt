@@ -9,3 +9,11 @@ if(FTFORCE_BENCH_SOURCES)
   target_link_libraries(ftforce_bench PRIVATE ftforce ${orocos_kdl_LIBRARIES} benchmark::benchmark)
   target_compile_options(ftforce_bench PRIVATE ${FTFORCE_WARNINGS})
 endif()
+
+# The IK protocol (bench/ik/ik_protocol.cpp, BENCHMARKS.md "Inverse kinematics"): a program of
+# its own, as one run is a fixed count of solves per robot and solver, reported as a success
+# rate beside the time. It builds its KDL chains with the tests' helper (tests/support).
+add_executable(ftforce_bench_ik ${CMAKE_CURRENT_SOURCE_DIR}/ik/ik_protocol.cpp)
+target_include_directories(ftforce_bench_ik PRIVATE ${PROJECT_SOURCE_DIR}/tests ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(ftforce_bench_ik PRIVATE ftforce ${orocos_kdl_LIBRARIES})
+target_compile_options(ftforce_bench_ik PRIVATE ${FTFORCE_WARNINGS})

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
@@ -37,7 +38,12 @@ constexpr double kLambdaMax = 1e8;  // beyond it a step is too small to matter: 
 constexpr int kStallWindow = 5;
 constexpr double kStallRatio = 0.5;
 
-std::int64_t now_ns() noexcept {
+std::int64_t now_ns(IkClock clock) noexcept {
+  if (clock == IkClock::Cpu) {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+  }
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
@@ -81,12 +87,13 @@ IkSolver::IkSolver(Chain chain, const IkOptions& options) : chain_(std::move(cha
   if (!(o.orientation_tolerance > 0.0) || !std::isfinite(o.orientation_tolerance)) {
     fail("orientation_tolerance", "must be finite and > 0");
   }
-  if (!(o.time_budget >= 0.0) || !std::isfinite(o.time_budget)) fail("time_budget", "must be finite and >= 0 (s)");
+  if (!(o.time_budget >= 0.0) || !(o.time_budget <= 1e6)) fail("time_budget", "must be in [0, 1e6] s");
   if (o.max_attempts < 0) fail("max_attempts", "must be >= 0");
   if (o.time_budget == 0.0 && o.max_attempts == 0) {
     fail("time_budget", "and max_attempts are both 0: a solve needs a time budget or a count of attempts");
   }
   if (o.max_iterations < 1) fail("max_iterations", "must be >= 1");
+  if (o.clock != IkClock::Wall && o.clock != IkClock::Cpu) fail("clock", "is not Wall or Cpu");
 
   n_ = chain_.dof();
   rows_ = o.mode == IkMode::Pose ? 6 : 3;
@@ -136,7 +143,11 @@ double IkSolver::uniform() noexcept {
 }
 
 bool IkSolver::out_of_time() noexcept {
-  if (timed_ && now_ns() >= deadline_ns_) {
+  if (!timed_) return false;
+  // The thread's CPU clock is a system call (about a microsecond, an iteration's cost): it is
+  // read every 16th check; the wall clock (vDSO, tens of nanoseconds) at every one.
+  if (options_.clock == IkClock::Cpu && (++clock_checks_ & 15u) != 0) return false;
+  if (now_ns(options_.clock) >= deadline_ns_) {
     budget_spent_ = true;
     return true;
   }
@@ -282,7 +293,8 @@ bool IkSolver::begin(const Transform& target, const Eigen::Ref<const Eigen::Vect
   best_q_ = seed_;
   stream_ = options_.seed;
   timed_ = options_.time_budget > 0.0;
-  if (timed_) deadline_ns_ = now_ns() + static_cast<std::int64_t>(options_.time_budget * 1e9);
+  clock_checks_ = 0;
+  if (timed_) deadline_ns_ = now_ns(options_.clock) + static_cast<std::int64_t>(options_.time_budget * 1e9);
   beyond_reach_ = (target_.translation() - reach_centre_).norm() > reach_ + options_.position_tolerance;
   return true;
 }

@@ -298,6 +298,24 @@ TEST(Ik, UnreachableOrientationReportsTheBestErrors) {
   checker.check(target, IkMode::Position, r, "tilted, position only");
 }
 
+TEST(Ik, ATimeBudgetEndsAHopelessSolveOnEitherClock) {
+  // The planar arm cannot tilt its tool: only the budget ends the restarts.
+  const Chain chain = ftforce::robots::planar3();
+  Transform target = ftforce::tool_pose(chain, Eigen::Vector3d(0.3, 0.4, -0.2));
+  target.linear() = target.linear() * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (const ftforce::IkClock clock : {ftforce::IkClock::Wall, ftforce::IkClock::Cpu}) {
+    IkOptions o;
+    o.time_budget = 0.002;
+    o.clock = clock;
+    IkSolver ik(chain, o);
+    IkResult r;
+    EXPECT_EQ(ik.solve(target, r), IkStatus::NotReached);
+    EXPECT_TRUE(r.budget_spent);
+    EXPECT_FALSE(r.beyond_reach);
+    EXPECT_GT(r.attempts, 1);
+  }
+}
+
 TEST(Ik, SameInputsSameBitsAndBudgetedOkEqualsAttemptsOnly) {
   auto rng = ftforce::test::make_rng("Ik.Determinism");
   const Chain chain = ftforce::robots::panda();
@@ -391,6 +409,9 @@ TEST(Ik, BadInputsAreInvalidNeverAClaim) {
   o = {};
   o.max_iterations = 0;
   throws(o, "max_iterations");
+  o = {};
+  o.time_budget = 1e300;  // its deadline would overflow the clock
+  throws(o, "time_budget");
 }
 
 TEST(Ik, SolveNeverTouchesTheHeap) {
@@ -405,6 +426,7 @@ TEST(Ik, SolveNeverTouchesTheHeap) {
     for (const IkMode mode : {IkMode::Pose, IkMode::Position}) {
       IkOptions o = mode == IkMode::Pose ? timed : attempts_only(mode, 50);
       o.mode = mode;
+      if (name == "panda") o.clock = ftforce::IkClock::Cpu;  // the other clock too
       solvers.push_back(std::make_unique<IkSolver>(ftforce::robots::by_name(name), o));
       const Chain& chain = solvers.back()->chain();
       targets.emplace_back();

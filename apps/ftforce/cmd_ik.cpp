@@ -240,6 +240,7 @@ int run_ik(const IkCliOptions& o) {
   if (o.pose.empty() == o.poses.empty()) throw UsageError("give exactly one of --pose, --poses");
   const double tolerance = option_number(o.tolerance, "--tolerance", false);
   const double time_budget = option_number(o.time_budget, "--time-budget", true);
+  if (time_budget > 1e6) throw UsageError("--time-budget must be at most 1e6 s");
   if (o.attempts < 0) throw UsageError("--attempts must be >= 0");
   if (time_budget == 0.0 && o.attempts == 0) throw UsageError("--time-budget 0 needs --attempts N (N >= 1)");
   if (o.threads < 0) throw UsageError("--threads must be >= 1");

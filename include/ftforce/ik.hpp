@@ -42,6 +42,13 @@ enum class IkStatus : int {
 /// "ok", "not_reached", "invalid_input".
 const char* to_string(IkStatus status) noexcept;
 
+/// Which clock IkOptions::time_budget is measured on.
+enum class IkClock {
+  Wall,  ///< elapsed time (std::chrono::steady_clock): what a controller's deadline means
+  Cpu,   ///< the calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID, read every 16th iteration):
+         ///< on a machine shared with other work, the budget an idle machine would give
+};
+
 /// Settings fixed for an IkSolver's life (checked by its constructor).
 ///
 /// Determinism: the attempts of one solve are a fixed sequence, a function of the chain,
@@ -60,6 +67,7 @@ struct IkOptions {
   /// Wall time per solve, s (steady clock, checked every iteration); 0: no time limit, then
   /// max_attempts must be > 0. The default is the field's protocol (TRAC-IK's README).
   double time_budget = 0.005;
+  IkClock clock = IkClock::Wall;  ///< what time_budget measures
   /// Attempts per solve (the seeded one and the restarts); 0: as many as the time allows.
   int max_attempts = 0;
   /// Iterations (forward-kinematics evaluations) per attempt before it restarts; > 0.
@@ -153,6 +161,7 @@ class IkSolver {
   std::uint64_t stream_ = 0;
   bool timed_ = false;
   std::int64_t deadline_ns_ = 0;
+  std::uint32_t clock_checks_ = 0;
   int iterations_ = 0, attempts_ = 0;
   bool budget_spent_ = false, beyond_reach_ = false;
   JointVector q_, q_try_, step_, gradient_, rhs_;
