@@ -29,10 +29,6 @@
 #include <thread>
 #include <vector>
 
-#ifndef FTFORCE_VERSION
-#define FTFORCE_VERSION "0.0.0"
-#endif
-
 namespace py = pybind11;
 using namespace ftforce;
 
@@ -192,6 +188,13 @@ FaultSet fault_set(const std::vector<int>& joints) {
 std::vector<std::string> component_names(const ForceTask& task) {
   std::vector<std::string> out;
   for (Component c : task.components) out.emplace_back(to_string(c));
+  return out;
+}
+
+// W's diagonal: task.weights, or all 1 when the task gives none.
+std::vector<double> task_weights(const ForceTask& task) {
+  std::vector<double> out(task.components.size(), 1.0);
+  for (std::size_t i = 0; i < out.size() && i < task.weights.size(); ++i) out[i] = task.weights[i];
   return out;
 }
 
@@ -728,6 +731,15 @@ py::dict sweep_plan(const Scenario& scenario, const std::string& grid, const std
     if (plan.text_column(c)) text.append(plan.columns()[c]);
   }
   out["text_columns"] = text;
+  // What the numbers are in, for the plots' labels (ftforce.sweep keeps it in df.attrs).
+  py::dict units;
+  units["angle_unit"] = std::string(to_string(scenario.angle_unit));
+  std::vector<std::string> types;
+  for (const Joint& j : scenario.chain.joints()) types.emplace_back(to_string(j.type));
+  units["joint_types"] = types;
+  units["components"] = component_names(scenario.task);
+  units["weights"] = task_weights(scenario.task);
+  out["units"] = units;
   return out;
 }
 
@@ -954,7 +966,7 @@ py::object ik_result_object(const Chain& chain, const IkResult& r) {
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "ftforce's C++ core (pybind11). Use the `ftforce` package, which re-exports all of this.";
-  m.attr("__version__") = FTFORCE_VERSION;
+  m.attr("__version__") = ftforce::version();
   m.attr("MAX_DOF") = kMaxDof;
   m.attr("MAX_TASK") = kMaxTask;
 
@@ -1332,6 +1344,9 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("frame", [](const Scenario& s) { return std::string(to_string(s.task.frame)); },
                              "'tool' or 'base'.")
       .def_property_readonly("q", [](const Scenario& s) { return to_numpy(s.state.q); }, "Joint values (n,), rad / m.")
+      .def_property_readonly("weights", [](const Scenario& s) { return task_weights(s.task); },
+                             "The task's weights, one per component (all 1 unless task.weights gives them): every "
+                             "jump norm is ||W dF||.")
       .def_property_readonly("angle_unit", [](const Scenario& s) { return std::string(to_string(s.angle_unit)); },
                              "'deg' or 'rad': the unit the file wrote its angles in (and the sweep's q columns use).")
       .def_property_readonly("manipulator_force", [](const Scenario& s) { return optional_vector(s.state.manipulator_force); },
@@ -1398,6 +1413,16 @@ PYBIND11_MODULE(_core, m) {
         py::arg("end") = py::none(), py::arg("threads") = 0, py::arg("format") = "csv",
         "Poses [begin, end) of a sweep as the text `ftforce sweep` writes (header included, global pose "
         "indices), solved in C++ threads (threads <= 0: the machine's cores) with the GIL released.");
+  m.def(
+      "_document_table",
+      [](const std::string& json, const std::string& format) {
+        if (format == "markdown") return report::document_to_markdown(json);
+        if (format == "latex") return report::document_to_latex(json);
+        value_error("format: '" + format + "' is not one of: markdown, latex");
+      },
+      py::arg("document"), py::arg("format"),
+      "A document's JSON text (solve's or faults') as `--format markdown|latex` writes it. Use "
+      "ftforce.to_markdown / to_latex. ValueError names the key of a text that is not such a document.");
   m.def("load_scenario", &load_scenario, py::arg("path"),
         "Read and validate a scenario file (docs/scenario-format.md). ScenarioError (a ValueError) names "
         "the file, line and key; FileNotFoundError for a missing file.");
