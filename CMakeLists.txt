@@ -79,6 +79,7 @@ configure_file(cmake/version.hpp.in ${FTFORCE_GENERATED_INCLUDE_DIR}/ftforce/ver
 # Python. Engineers adding a file of the core add it here; both builds below take the list.
 set(FTFORCE_CORE_SOURCES
   src/chain.cpp
+  src/dh_table.cpp
   src/robots.cpp
   src/kinematics.cpp
   src/ik.cpp
@@ -90,10 +91,17 @@ set(FTFORCE_CORE_SOURCES
   src/urdf.cpp
   src/bundled.cpp
   src/scenario.cpp
+  src/scenario_analysis.cpp
+  src/scenario_robot.cpp
+  src/scenario_simulation.cpp
+  src/scenario_state.cpp
+  src/yaml_reader.cpp
   src/report.cpp
   src/report_tables.cpp
   src/input.cpp
+  src/limits.cpp
   src/number.cpp
+  src/suggest.cpp
   src/analysis.cpp
   src/sweep.cpp
   src/version.cpp
