@@ -92,6 +92,7 @@ set(FTFORCE_CORE_SOURCES
   src/bundled.cpp
   src/scenario.cpp
   src/scenario_analysis.cpp
+  src/scenario_cartesian.cpp
   src/scenario_robot.cpp
   src/scenario_simulation.cpp
   src/scenario_state.cpp

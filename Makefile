@@ -75,7 +75,7 @@ test: test-fast test-package test-sanitize test-fuzz
 # The figures of docs/gallery.md, each drawn by its script in examples/python (the scripts that
 # write no picture print only). Debian's python3, the package built in $(BUILD).
 GALLERY := 03_fault_map.py 04_arm_drawing.py 05_distributed_sweep.py 06_simulation_timeline.py \
-           07_fault_ranking.py 08_path_profile.py
+           07_fault_ranking.py 08_path_profile.py 09_cartesian_line.py
 gallery: build
 	for script in $(GALLERY); do \
 	  PYTHONPATH=$(BUILD)/python MPLBACKEND=Agg /usr/bin/python3 examples/python/$$script docs/images || exit 1; \

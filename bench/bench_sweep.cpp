@@ -37,6 +37,9 @@ Scenario scenario_of(const bench::Case& c) {
              .strategies = {},
              .warnings = {},
              .largest = {},
+             .tool = {},
+             .pose = {},
+             .notes = {},
              .simulation = {}};
   for (const bench::Call& call : c.calls) {
     if (std::find(s.faults.begin(), s.faults.end(), call.faults) == s.faults.end()) s.faults.push_back(call.faults);

@@ -809,8 +809,11 @@ py::object fault_table(const Scenario& scenario, py::object up_to, bool strict) 
 }
 
 sweep::PoseSpec pose_spec(const std::string& grid, const std::string& samples, const std::string& seed,
-                          const std::string& path, py::object path_text) {
+                          const std::string& path, py::object path_text, const std::string& cartesian_grid,
+                          const std::string& max_step) {
   sweep::PoseSpec spec;
+  spec.cartesian_grid = cartesian_grid;
+  spec.max_step = max_step;
   spec.grid = grid;
   spec.samples = samples;
   spec.seed = seed;
@@ -823,8 +826,9 @@ sweep::PoseSpec pose_spec(const std::string& grid, const std::string& samples, c
 }
 
 py::dict sweep_plan(const Scenario& scenario, const std::string& grid, const std::string& samples,
-                    const std::string& seed, const std::string& path, py::object path_text, bool per_fault) {
-  const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text), per_fault);
+                    const std::string& seed, const std::string& path, py::object path_text, bool per_fault,
+                    const std::string& cartesian_grid, const std::string& max_step) {
+  const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text, cartesian_grid, max_step), per_fault);
   py::dict out;
   out["size"] = plan.size();
   out["columns"] = plan.columns();
@@ -850,9 +854,9 @@ py::dict sweep_plan(const Scenario& scenario, const std::string& grid, const std
 std::string sweep_text(const Scenario& scenario, const std::string& grid, const std::string& samples,
                        const std::string& seed, const std::string& path, py::object path_text, bool per_fault,
                        std::size_t begin, py::object end_object, int threads, const std::string& format,
-                       bool strict) {
+                       bool strict, const std::string& cartesian_grid, const std::string& max_step) {
   if (format != "csv" && format != "json") value_error("format: '" + format + "' is not one of: csv, json");
-  const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text), per_fault);
+  const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text, cartesian_grid, max_step), per_fault);
   const std::size_t end = end_object.is_none() ? plan.size() : end_object.cast<std::size_t>();
   std::atomic<bool> stop{false};
   bool interrupted = false;
@@ -1495,6 +1499,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("gravity", [](const Scenario& s) { return s.options.gravity; },
                              "True: torque limits bound the motor torque G + tau + U (when the model has inertials).")
       .def_property_readonly("warnings", [](const Scenario& s) { return s.warnings; }, "Non-fatal findings, one line each.")
+      .def_property_readonly("notes", [](const Scenario& s) { return s.notes; },
+                             "Facts beside the output, one line each: the q inverse kinematics found for pose:.")
       .def("solver", [](const Scenario& s) { return Solver(s.chain, s.task, s.options); },
            "A Solver with the scenario's robot, task and options (torque limits, gravity, prefer).")
       .def("state", [](const Scenario& s) {
@@ -1523,7 +1529,8 @@ PYBIND11_MODULE(_core, m) {
         "fault sets. The scenario's policies apply as in the CLI (on_unreachable: error, or strict=True as "
         "--strict, raises ScenarioError for a force the arm cannot make).");
   m.def("_sweep_plan", &sweep_plan, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
-        py::arg("path"), py::arg("path_text"), py::arg("per_fault"),
+        py::arg("path"), py::arg("path_text"), py::arg("per_fault"), py::arg("cartesian_grid") = "",
+        py::arg("max_step") = "",
         "Validates a sweep (the CLI's checks and messages, as ValueError) and returns {size, columns, "
         "text_columns}.");
   m.def("_simulate_text", &simulate_text, py::arg("scenario"),
@@ -1532,6 +1539,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("_sweep_text", &sweep_text, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
         py::arg("path"), py::arg("path_text"), py::arg("per_fault"), py::arg("begin") = 0,
         py::arg("end") = py::none(), py::arg("threads") = 0, py::arg("format") = "csv", py::arg("strict") = false,
+        py::arg("cartesian_grid") = "", py::arg("max_step") = "",
         "Poses [begin, end) of a sweep as the text `ftforce sweep` writes (header included, global pose "
         "indices), solved in C++ threads (threads <= 0: the machine's cores) with the GIL released. The "
         "CLI's warnings (poses whose force the arm cannot make) are issued as UserWarning; strict: as --strict.");

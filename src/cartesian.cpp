@@ -132,6 +132,7 @@ PoseRows parse_pose_csv(std::istream& in, const std::string& name, const PoseCsv
     const Eigen::Quaterniond q = rows.has_orientation ? unit_quaternion(v[3], v[4], v[5], v[6], where + ": qx,qy,qz,qw")
                                                       : Eigen::Quaterniond::Identity();
     rows.poses.push_back(pose(Eigen::Vector3d(v[0], v[1], v[2]), q));
+    rows.values.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6]});
   }
   if (in.bad()) bad(shown + ": read error");
   if (!header) bad(shown + ": the file is empty (it needs a header x,y,z,...)");

@@ -45,12 +45,24 @@ Scenario read(const std::string& text, const std::string& source, const std::str
   }
   root.line = root.key_line = 0;  // missing top-level keys have no line
   r.check_keys(root, {"robot", "angle_unit", "q", "task", "manipulator", "human", "faults", "strategies", "prefer",
-                      "gravity", "on_unreachable", "tie_tolerance", "simulation"});
+                      "gravity", "on_unreachable", "tie_tolerance", "simulation", "tool", "pose", "q_seed"});
 
   // The required keys first, so that a file missing several names the first of them.
   const Item robot_item =
       r.require(root, "robot", "a built-in name such as puma560, an inline DH table or {urdf: PATH}");
-  const Item q_item = r.require(root, "q", "the joint positions before the fault, one per joint");
+  // The pose is either q or (ftforce/ik.hpp) a TCP pose inverse kinematics turns into q.
+  const std::optional<Item> pose_item = r.find(root, "pose");
+  const std::optional<Item> q_seed_item = r.find(root, "q_seed");
+  if (pose_item) {
+    if (const std::optional<Item> q = r.find(root, "q")) {
+      r.fail(q->key_line, "q", "give q or pose, not both (pose is turned into q by inverse kinematics)");
+    }
+  } else if (q_seed_item) {
+    r.fail(q_seed_item->key_line, "q_seed", "seeds the inverse kinematics of pose:, which is not given (q is used as written)");
+  }
+  const std::optional<Item> q_item =
+      pose_item ? std::nullopt
+                : std::optional<Item>(r.require(root, "q", "the joint positions before the fault, one per joint, or pose: {position: [x, y, z], ...}"));
   const Item manipulator_item = r.require(root, "manipulator", "force: [...] or torque: [...]");
   const Item human_item = r.require(root, "human", "force: [...] and limit: [...]");
   const Item faults_item = r.require(root, "faults", "a list of locked-joint sets such as [[2]], or all");
@@ -58,7 +70,14 @@ Scenario read(const std::string& text, const std::string& source, const std::str
 
   sections::Robot robot = sections::read_robot(r, robot_item, units, base_dir);
   std::vector<std::string> warnings = std::move(robot.warnings);  // the URDF's, then q's, then the others
-  const JointVector q = sections::read_q(r, q_item, robot.chain, units, warnings);
+  std::optional<Tool> tool;
+  if (const std::optional<Item> tool_item = r.find(root, "tool")) {
+    tool = sections::read_tool(r, *tool_item, robot.chain, units);
+    robot.chain = robot.chain.with_tool(*tool);
+  }
+  std::optional<sections::PoseQ> by_pose;
+  if (pose_item) by_pose = sections::read_pose(r, *pose_item, q_seed_item, robot.chain, units, warnings);
+  const JointVector q = by_pose ? by_pose->q : sections::read_q(r, *q_item, robot.chain, units, warnings);
   ForceTask task = sections::read_task(r, r.find(root, "task"), robot.chain);
 
   Scenario s{.source = source,
@@ -76,7 +95,14 @@ Scenario read(const std::string& text, const std::string& source, const std::str
              .unreachable_is_error = false,
              .manipulator_force_line = 0,
              .largest = {},
+             .tool = tool,
+             .pose = {},
+             .notes = {},
              .simulation = {}};
+  if (by_pose) {
+    s.pose = std::move(by_pose->goal);
+    s.notes.push_back(std::move(by_pose->note));
+  }
   s.state.q = q;
   sections::read_manipulator(r, manipulator_item, s.task, s.state, s.options);
   sections::read_human(r, human_item, s.task, s.state);

@@ -56,6 +56,18 @@ struct Faults {
 /// `q:`, one per chain joint; a value outside its joint's range adds a warning.
 [[nodiscard]] JointVector read_q(Reader& r, const Item& item, const Chain& chain, const Units& units,
                                  std::vector<std::string>& warnings);
+/// `tool:`: the TCP offset (rpy in the file's angle unit) and the payload, checked against
+/// the chain (a payload needs link masses); the caller mounts it (Chain::with_tool).
+[[nodiscard]] Tool read_tool(Reader& r, const Item& item, const Chain& chain, const Units& units);
+/// `pose:` in place of `q:`, with the root's `q_seed` when given: the q inverse kinematics
+/// finds (an error at `pose` when it reaches no answer), the goal, and the note that says it.
+struct PoseQ {
+  JointVector q;
+  Scenario::PoseGoal goal;
+  std::string note;
+};
+[[nodiscard]] PoseQ read_pose(Reader& r, const Item& item, const std::optional<Item>& seed_item, const Chain& chain,
+                              const Units& units, std::vector<std::string>& warnings);
 /// `task:` (absent: the tool frame, forces, every joint), resolved against the chain.
 [[nodiscard]] ForceTask read_task(Reader& r, const std::optional<Item>& item, const Chain& chain);
 /// `manipulator:`: its force or torque into `state`, its torque limits into `options`.

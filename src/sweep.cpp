@@ -3,6 +3,8 @@
 // write the same bytes.
 #include "ftforce/sweep.hpp"
 
+#include "ftforce/cartesian.hpp"
+#include "ftforce/kinematics.hpp"
 #include "ftforce/number.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/solver.hpp"
@@ -11,6 +13,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -66,13 +69,41 @@ double unit_factor(const Scenario& s, int joint) {
              : 1.0;
 }
 
+// A path CSV whose header (its first line with text) starts with [t,]x: Cartesian rows.
+bool cartesian_header(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> cells = split(line, ',');
+    const std::size_t first = !cells.empty() && trim(cells[0]) == "t" ? 1 : 0;
+    return cells.size() > first && trim(cells[first]) == "x";
+  }
+  return false;
+}
+
+// The scenario's IK for Cartesian poses: a count of attempts, not a time, so that the rows
+// are the same on every machine (IkOptions: time_budget 0 is reproducible bit for bit).
+IkOptions cartesian_ik_options() {
+  IkOptions options;
+  options.mode = IkMode::Pose;
+  options.time_budget = 0.0;
+  options.max_attempts = 32;
+  return options;
+}
+
+// More Cartesian grid poses than this are refused: each is solved when the plan is made.
+constexpr std::uint64_t kMaxCartesianGrid = 1000000;
+
 }  // namespace
 
 void check_spec(const PoseSpec& spec) {
   const bool has_path = !spec.path.empty() || spec.has_path_text;
-  const int given = (spec.grid.empty() ? 0 : 1) + (spec.samples.empty() ? 0 : 1) + (has_path ? 1 : 0);
-  if (given != 1) bad("give exactly one of --grid, --samples, --path");
+  const int given = (spec.grid.empty() ? 0 : 1) + (spec.samples.empty() ? 0 : 1) + (has_path ? 1 : 0) +
+                    (spec.cartesian_grid.empty() ? 0 : 1);
+  if (given != 1) bad("give exactly one of --grid, --samples, --path, --cartesian-grid");
   if (!spec.seed.empty() && spec.samples.empty()) bad("--seed needs --samples");
+  if (!spec.max_step.empty() && !has_path) bad("--max-step needs a Cartesian --path (x,y,z columns)");
 }
 
 std::vector<analysis::GridAxis> parse_grid(const std::string& text, const Chain& chain) {
@@ -175,20 +206,76 @@ Plan::Plan(const Scenario& scenario, const PoseSpec& spec, bool per_fault)
     } catch (const std::invalid_argument& e) {
       bad(std::string("--samples: ") + e.what());
     }
+  } else if (!spec.cartesian_grid.empty()) {
+    kind_ = Kind::Path;  // poses by index, as a path's
+    cartesian_ = true;
+    std::uint64_t total = 1;
+    std::vector<int> seen;
+    const std::vector<std::string> entries = split(spec.cartesian_grid, ',');
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+      const std::string where = "--cartesian-grid entry " + std::to_string(e + 1);
+      const std::vector<std::string> fields = split(trim(entries[e]), ':');
+      if (fields.size() != 4) bad(where + " '" + trim(entries[e]) + "' is not AXIS:FROM:TO:COUNT (AXIS x, y or z)");
+      const std::string name = trim(fields[0]);
+      if (name != "x" && name != "y" && name != "z") bad(where + ": the axis '" + name + "' is not x, y or z");
+      analysis::GridAxis axis;
+      axis.joint = name[0] - 'x';
+      if (std::find(seen.begin(), seen.end(), axis.joint) != seen.end()) bad(where + ": the axis " + name + " is given twice");
+      seen.push_back(axis.joint);
+      axis.from = parse_number(fields[1], where + " FROM");
+      axis.to = parse_number(fields[2], where + " TO");
+      axis.count = static_cast<int>(parse_whole(fields[3], where + " COUNT", 1, kMaxCartesianGrid));
+      total *= static_cast<std::uint64_t>(axis.count);
+      if (total > kMaxCartesianGrid) {
+        bad("--cartesian-grid: more than " + std::to_string(kMaxCartesianGrid) +
+            " poses (each is solved by inverse kinematics before the sweep)");
+      }
+      axes_.push_back(axis);
+    }
+    count_ = total;
+    const Transform here = tool_pose(chain, scenario.state.q);
+    for (std::size_t index = 0; index < count_; ++index) {
+      Eigen::Vector3d p = here.translation();
+      for (std::size_t a = 0; a < axes_.size(); ++a) p[axes_[a].joint] = analysis::grid_value(axes_, a, index);
+      cartesian_values_.push_back({p[0], p[1], p[2], 0, 0, 0, 1});
+    }
   } else {
     kind_ = Kind::Path;
+    std::string text;
     if (spec.has_path_text) {
-      std::istringstream in(spec.path_text);
-      path_ = parse_path(in, spec.path, n);
+      text = spec.path_text;
     } else {
-      path_ = read_path(spec.path, n);
+      std::ifstream in(spec.path, std::ios::binary);
+      if (!in) bad("--path '" + spec.path + "': cannot read the file");
+      std::ostringstream all;
+      all << in.rdbuf();
+      if (in.bad()) bad("--path '" + spec.path + "': read error");
+      text = all.str();
     }
-    count_ = path_.q.size();
+    std::istringstream in(text);
+    if (cartesian_header(text)) {
+      cartesian_ = cartesian_path_ = true;
+      cartesian::PoseRows rows;
+      try {
+        rows = cartesian::parse_pose_csv(in, spec.path, {.allow_t = true, .orientation_required = false, .orientation_allowed = true});
+      } catch (const std::invalid_argument& e) {
+        bad(std::string("--path ") + e.what());
+      }
+      path_.has_t = rows.has_t;
+      path_.t = std::move(rows.t);
+      cartesian_orientation_ = rows.has_orientation;
+      cartesian_values_ = std::move(rows.values);
+      count_ = cartesian_values_.size();
+    } else {
+      path_ = parse_path(in, spec.path, n);
+      count_ = path_.q.size();
+    }
   }
   {
     // The Solver's own checks (std::invalid_argument naming the field) before any output.
     const Solver check(scenario.chain, scenario.task, scenario.options);
   }
+  if (cartesian_) solve_cartesian(spec.max_step);
 
   const auto add = [&](std::string name, bool text) {
     columns_.push_back(std::move(name));
@@ -196,7 +283,17 @@ Plan::Plan(const Scenario& scenario, const PoseSpec& spec, bool per_fault)
   };
   add("pose", false);
   if (path_.has_t) add("t", false);
+  if (cartesian_) {
+    for (const char* name : {"x", "y", "z"}) add(name, false);
+    if (cartesian_orientation_) {
+      for (const char* name : {"qx", "qy", "qz", "qw"}) add(name, false);
+    }
+  }
   for (int j = 1; j <= n; ++j) add("q" + std::to_string(j), false);
+  if (cartesian_path_) {
+    add("joint_step", false);
+    add("over_max_step", false);
+  }
   if (per_fault_) {
     add("locked", true);
     add("jump_at_fault_norm", false);
@@ -240,12 +337,65 @@ void Plan::fill(std::size_t index, JointVector& q, JointVector& q_out) const {
       for (int j = 0; j < n; ++j) q_out[j] = q[j] * (1.0 / factor_[static_cast<std::size_t>(j)]);
       return;
     case Kind::Path:
+      if (cartesian_) {
+        q = ik_q_[index];
+        for (int j = 0; j < n; ++j) q_out[j] = q[j] * (1.0 / factor_[static_cast<std::size_t>(j)]);
+        return;
+      }
       q.resize(n);
       for (int j = 0; j < n; ++j) {
         q_out[j] = path_.q[index][static_cast<std::size_t>(j)];
         q[j] = q_out[j] * factor_[static_cast<std::size_t>(j)];
       }
       return;
+  }
+}
+
+void Plan::solve_cartesian(const std::string& max_step) {
+  const Scenario& s = *scenario_;
+  const Chain& chain = s.chain;
+  const int n = chain.dof();
+  const double unit = s.angle_unit == AngleUnit::Degree ? std::numbers::pi / 180.0 : 1.0;
+  max_step_ = max_step.empty() ? 10.0 * std::numbers::pi / 180.0 / unit : parse_number(max_step, "--max-step");
+  if (!(max_step_ > 0.0)) bad("--max-step '" + trim(max_step) + "' must be > 0");
+  // Absent orientation columns: the scenario's TCP orientation (of its q, or of its pose).
+  const Eigen::Quaterniond scenario_orientation(tool_pose(chain, s.state.q).linear());
+  std::vector<Transform> targets;
+  targets.reserve(count_);
+  for (const std::array<double, 7>& v : cartesian_values_) {
+    const Eigen::Quaterniond orientation =
+        cartesian_orientation_ ? Eigen::Quaterniond(v[6], v[3], v[4], v[5]).normalized() : scenario_orientation;
+    targets.push_back(cartesian::pose(Eigen::Vector3d(v[0], v[1], v[2]), orientation));
+  }
+  std::vector<IkResult> answers;
+  if (cartesian_path_) {
+    // One after the other, each seeded by the last answer that reached: a continuous path.
+    IkSolver ik(chain, cartesian_ik_options());
+    Eigen::VectorXd seed = s.state.q;
+    answers.resize(count_);
+    for (std::size_t i = 0; i < count_; ++i) {
+      ik.solve(targets[i], seed, answers[i]);
+      if (answers[i].status == IkStatus::Ok) seed = answers[i].q;
+    }
+  } else {
+    answers = cartesian::solve_all(chain, cartesian_ik_options(), targets, {Eigen::VectorXd(s.state.q)});
+  }
+  ik_q_.resize(count_);
+  reached_.assign(count_, 0);
+  step_.assign(count_, std::numeric_limits<double>::quiet_NaN());
+  const JointVector* previous = nullptr;
+  for (std::size_t i = 0; i < count_; ++i) {
+    ik_q_[i] = answers[i].q;
+    reached_[i] = answers[i].status == IkStatus::Ok ? 1 : 0;
+    if (reached_[i] == 0) continue;
+    if (previous != nullptr) {
+      double step = 0.0;
+      for (int j = 0; j < n; ++j) {
+        if (chain.joint(j).type == JointType::Revolute) step = std::max(step, std::abs(ik_q_[i][j] - (*previous)[j]) / unit);
+      }
+      step_[i] = step;
+    }
+    previous = &ik_q_[i];
   }
 }
 
@@ -320,21 +470,31 @@ std::string RowWriter::end() const {
 }
 
 std::vector<std::string> RowWriter::warnings() const {
-  if (unreachable_ == 0) return {};
+  std::vector<std::string> out;
+  if (unreachable_ik_ > 0) {
+    out.push_back(std::to_string(unreachable_ik_) + " of " + std::to_string(poses_) +
+                  " Cartesian poses not reached by inverse kinematics within the joint limits; their rows have the "
+                  "status unreachable");
+  }
+  if (unreachable_ == 0) return out;
   const std::string count = std::to_string(unreachable_) + " of " + std::to_string(poses_) + " poses";
   const std::string first = "(the first: pose " + std::to_string(first_unreachable_) + ")";
   if (unreachable_is_error_) {
-    return {"manipulator.force: the arm cannot make this force at " + count + " " + first +
-            "; their rows have the status force_unreachable and no answers (on_unreachable: error)"};
+    out.push_back("manipulator.force: the arm cannot make this force at " + count + " " + first +
+            "; their rows have the status force_unreachable and no answers (on_unreachable: error)");
+    return out;
   }
-  return {"manipulator.force: the arm cannot make this force at " + count + " " + first +
+  out.push_back("manipulator.force: the arm cannot make this force at " + count + " " + first +
           "; their answers are for the part it makes (on_unreachable: error gives them the status "
-          "force_unreachable)"};
+          "force_unreachable)");
+  return out;
 }
 
 void RowWriter::append(const analysis::PoseOutcome& p, std::size_t index, std::string& out) {
   ++poses_;
-  if (p.force_unreachable) {
+  if (plan_.unreachable(index)) {
+    ++unreachable_ik_;
+  } else if (p.force_unreachable) {
     if (unreachable_++ == 0) first_unreachable_ = index;
     unreachable_is_error_ = p.status == Status::ForceUnreachable;
   }
@@ -348,11 +508,49 @@ void RowWriter::append(const analysis::PoseOutcome& p, std::size_t index, std::s
     ++rows_;
   };
   const auto close = [&] { out += json_ ? "]" : "\n"; };
+  const bool unreachable = plan_.unreachable(index);
   const auto lead = [&](Cells& cells) {
     cells.whole(static_cast<long long>(index));
     if (plan_.has_t()) cells.number(plan_.path_t(index));
+    if (plan_.cartesian_) {
+      const std::array<double, 7>& v = plan_.cartesian_values_[index];
+      for (std::size_t k = 0; k < (plan_.cartesian_orientation_ ? 7u : 3u); ++k) cells.number(v[k]);
+    }
     for (int j = 0; j < n; ++j) cells.number(p.q_out[j]);
+    if (plan_.cartesian_path_) {
+      const double step = plan_.step_[index];
+      if (std::isnan(step)) {
+        cells.empty();
+        cells.empty();
+      } else {
+        cells.number(step);
+        cells.whole(step > plan_.max_step_ ? 1 : 0);
+      }
+    }
   };
+  if (unreachable) {
+    // Inverse kinematics found no q for this pose: a row that says so, with no answers.
+    const std::size_t rows = plan_.per_fault() ? faults.size() : 1;
+    for (std::size_t f = 0; f < rows; ++f) {
+      open();
+      Cells cells(out, json_);
+      lead(cells);
+      const std::size_t first = plan_.columns().size() - (plan_.per_fault() ? 2 + 2 * ns : 5 + 5 * ns);
+      for (std::size_t c = first; c < plan_.columns().size(); ++c) {
+        const std::string& name = plan_.columns()[c];
+        const bool status = name == "status" || (name.size() > 7 && name.compare(name.size() - 7, 7, "_status") == 0);
+        if (name == "locked") {
+          cells.text(report::locked_label(faults[f]));
+        } else if (status) {
+          cells.text("unreachable");
+        } else {
+          cells.empty();
+        }
+      }
+      close();
+    }
+    return;
+  }
   const bool ok = p.status >= Status::Ok;
   if (plan_.per_fault()) {
     for (std::size_t f = 0; f < faults.size(); ++f) {

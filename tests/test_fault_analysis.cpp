@@ -386,6 +386,9 @@ TEST(FaultsCli, RandomTablesSummaryMatchesAPlainLoop) {
                .strategies = {},
                .warnings = {},
                .largest = {},
+               .tool = {},
+               .pose = {},
+               .notes = {},
                .simulation = {}};
     s.faults = fault_sets_up_to(s.task.joints, std::min<int>(2, static_cast<int>(s.task.joints.size())));
     s.strategies = {Strategy::RobotFirst, Strategy::HumanFirst, Strategy::Optimal};

@@ -164,7 +164,7 @@ TEST(SweepRows, BadOptionsAreInvalidArgumentWithTheCliMessage) {
       {grid("2:0:1:2, 2:3:4:2"), "--grid: joint 2 is named twice"},
       {grid("2:.inf:1:2"), "--grid entry 1 FROM '.inf' is not a finite number"},
       {grid("2:1e999:1:2"), "--grid entry 1 FROM '1e999' is out of range (larger in magnitude than 1.8e308)"},
-      {{}, "give exactly one of --grid, --samples, --path"},
+      {{}, "give exactly one of --grid, --samples, --path, --cartesian-grid"},
   };
   for (const auto& [spec, message] : cases) {
     try {

@@ -63,6 +63,7 @@ void register_faults(CLI::App& app, CommandRunner& run) {
     } else {
       text = report::to_ranking_table(result);
     }
+    for (const std::string& note : scenario.notes) std::cerr << "ftforce: note: " << one_line(note) << "\n";  // the q of a pose
     for (const std::string& warning : result.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     write_output(options->output, text);
     return report_failures(result);

@@ -50,6 +50,7 @@ void register_simulate(CLI::App& app, CommandRunner& run) {
     } else {
       text = options->format == "json" ? sim::to_json(outcome) : sim::to_csv(outcome);
     }
+    for (const std::string& note : scenario.notes) std::cerr << "ftforce: note: " << one_line(note) << "\n";  // the q of a pose
     for (const std::string& warning : scenario.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     for (const std::string& warning : outcome.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     write_output(options->output, text);

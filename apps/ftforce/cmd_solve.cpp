@@ -58,6 +58,7 @@ void register_solve(CLI::App& app, CommandRunner& run) {
     const report::Report result = run_scenario(scenario, options->strict);
     const std::string text = render(result, options->format);
     // Only once the whole answer exists: warnings (stderr), then the output.
+    for (const std::string& note : scenario.notes) std::cerr << "ftforce: note: " << one_line(note) << "\n";  // the q of a pose
     for (const std::string& warning : result.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     write_output(options->output, text);
     return report_failures(result);

@@ -1,5 +1,6 @@
 // apps/ftforce/cmd_sweep.cpp — `ftforce sweep SCENARIO.yaml (--grid J:FROM:TO:COUNT[,...] |
-// --samples N [--seed S] | --path FILE.csv) [--per-fault] [--format csv|json] [--output PATH]
+// --samples N [--seed S] | --path FILE.csv [--max-step STEP] | --cartesian-grid x:FROM:TO:COUNT,...)
+// [--per-fault] [--format csv|json] [--output PATH]
 // [--threads T] [--progress] [--strict]`: the scenario's fault table at many poses (docs/analysis.md).
 //
 // A thin layer over ftforce/sweep.hpp (what the options mean, the columns, the rows' text;
@@ -35,6 +36,8 @@ struct SweepCliOptions {
   std::string samples;
   std::string seed;
   std::string path;
+  std::string cartesian_grid;  // ik: TCP positions on a grid
+  std::string max_step;
   bool per_fault = false;
   std::string format = "csv";
   std::string output;
@@ -107,11 +110,14 @@ int run_sweep(const SweepCliOptions& o) {
   spec.samples = o.samples;
   spec.seed = o.seed;
   spec.path = o.path;
+  spec.cartesian_grid = o.cartesian_grid;
+  spec.max_step = o.max_step;
   sweep::check_spec(spec);  // before the scenario is read
   const Scenario scenario = load_scenario_file(o.scenario);
   const sweep::Plan plan(scenario, spec, o.per_fault);
   if (o.threads < 0) throw UsageError("--threads must be >= 1");
 
+  for (const std::string& note : scenario.notes) std::cerr << "ftforce: note: " << one_line(note) << "\n";  // the q of a pose
   for (const std::string& warning : scenario.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
   OutputFile output(o.output);
   sweep::RowWriter writer(plan, o.format == "json" ? sweep::Format::Json : sweep::Format::Csv);
@@ -156,7 +162,15 @@ void register_sweep(CLI::App& app, CommandRunner& run) {
       ->type_name("J:FROM:TO:COUNT[,...]");
   sub->add_option("--samples", options->samples, "N poses uniform within the joint limits")->type_name("N");
   sub->add_option("--seed", options->seed, "Seed of --samples (default 0)")->type_name("S");
-  sub->add_option("--path", options->path, "CSV of poses: header q1,...,qn (optionally t first)")->type_name("FILE.csv");
+  sub->add_option("--path", options->path,
+                  "CSV of poses: header q1,...,qn, or TCP poses x,y,z[,qx,qy,qz,qw] (m, base frame; inverse kinematics "
+                  "seeded by the previous pose), optionally t first")->type_name("FILE.csv");
+  sub->add_option("--cartesian-grid", options->cartesian_grid,
+                  "Grid of TCP positions at the scenario's orientation: axis (x, y, z), from, to (m), count")
+      ->type_name("x:FROM:TO:COUNT[,...]");
+  sub->add_option("--max-step", options->max_step,
+                  "Cartesian --path: flag a row whose largest revolute joint change from the previous pose exceeds "
+                  "this (the scenario's angle unit; default 10 deg)")->type_name("STEP");
   sub->add_flag("--per-fault", options->per_fault, "One row per (pose, fault set)");
   add_format_option(*sub, options->format, {"csv", "json"});
   add_output_option(*sub, options->output);

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <istream>
@@ -41,6 +42,9 @@ struct PoseRows {
   bool has_orientation = false; ///< the columns qx,qy,qz,qw follow x,y,z
   std::vector<double> t;        ///< when has_t
   std::vector<Transform> poses; ///< identity rotations when !has_orientation
+  /// Each row's x, y, z, qx, qy, qz, qw as written (the quaternion (0, 0, 0, 1) when
+  /// !has_orientation): what a row echoes, where `poses` holds the normalised rotation.
+  std::vector<std::array<double, 7>> values;
 };
 
 /// What a pose CSV may hold.

@@ -10,6 +10,7 @@
 
 #include "ftforce/chain.hpp"
 #include "ftforce/fault.hpp"
+#include "ftforce/ik.hpp"
 #include "ftforce/simulation_settings.hpp"
 #include "ftforce/solver.hpp"
 #include "ftforce/task.hpp"
@@ -104,6 +105,24 @@ struct Scenario {
     int line = 0;
     std::string text; ///< as written
   } largest;
+  /// The `tool:` section (offset in m and rad, payload in kg and m), already applied to
+  /// `chain` (Chain::with_tool): the task frame `tool` is the TCP, G(q) includes the payload.
+  std::optional<Tool> tool;
+  /// `pose:` given in place of `q:`: where the TCP must be, and how inverse kinematics
+  /// (ftforce/ik.hpp) turned it into `state.q`.
+  struct PoseGoal {
+    Transform target = Transform::Identity();  ///< in the base frame; identity rotation when position_only
+    bool position_only = false;                ///< no `orientation`: the position alone is matched
+    FaultSet keep;                             ///< joints held at their q_seed values (0-based)
+    bool has_seed = false;                     ///< `q_seed` given; else the middle of the joint ranges
+    JointVector seed;                          ///< the seed used (rad, m)
+    IkResult ik;                               ///< the answer, status Ok (anything else is an error)
+    int line = 0;                              ///< the line of `pose`
+  };
+  std::optional<PoseGoal> pose;
+  /// Facts a user should see beside the output, one line each (every command prints them on
+  /// stderr as "ftforce: note: ..."): the q that inverse kinematics found for `pose`.
+  std::vector<std::string> notes;
   /// The `simulation:` section (`ftforce simulate`, docs/simulation.md); solve, faults and
   /// sweep ignore it.
   std::optional<sim::Settings> simulation;

@@ -10,6 +10,7 @@
 #include "ftforce/analysis.hpp"
 #include "ftforce/scenario.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -25,15 +26,22 @@ struct PoseSpec {
   std::string grid;     ///< "J:FROM:TO:COUNT[,...]": 1-based joints, the scenario's angle unit
   std::string samples;  ///< "N": N poses uniform within the joint limits
   std::string seed;     ///< "S" (default 0), only with `samples`
-  std::string path;     ///< a CSV file of poses: header q1,...,qn (optionally t first)
+  std::string path;     ///< a CSV file of poses: header [t,]q1,...,qn, or Cartesian [t,]x,y,z[,qx,qy,qz,qw]
+  /// "x:FROM:TO:COUNT[,y:...][,z:...]": the TCP position (m, base frame) on a grid at the
+  /// scenario's TCP orientation; axes not given stay at the scenario's TCP position.
+  std::string cartesian_grid;
+  /// Cartesian paths: the largest revolute joint change from one pose to the next, in the
+  /// scenario's angle unit, beyond which a row is flagged (empty: 10 deg).
+  std::string max_step;
   /// When set, the path CSV's contents (`path` then only names it in messages): how a
   /// worker on another machine gets the path without the file.
   bool has_path_text = false;
   std::string path_text;
 };
 
-/// Throws std::invalid_argument "give exactly one of --grid, --samples, --path" or
-/// "--seed needs --samples": the checks that need no scenario.
+/// Throws std::invalid_argument "give exactly one of --grid, --samples, --path,
+/// --cartesian-grid", "--seed needs --samples" or "--max-step needs a Cartesian --path":
+/// the checks that need no scenario.
 void check_spec(const PoseSpec& spec);
 
 /// The axes of a grid text for `chain`; std::invalid_argument naming the entry and field.
@@ -67,7 +75,15 @@ class Plan {
   [[nodiscard]] bool has_t() const { return path_.has_t; }
   /// The path's t of pose `index` (has_t()).
   [[nodiscard]] double path_t(std::size_t index) const { return path_.t[index]; }
-  /// pose, [t,] q1..qn, then the summary (or, per fault, the fault set's) columns.
+  /// Poses given in Cartesian terms (a Cartesian path or grid): each is turned into q by
+  /// inverse kinematics when the Plan is made, a path pose seeded by the previous answer so
+  /// that the joint path is continuous, a grid pose by the scenario's q.
+  [[nodiscard]] bool cartesian() const { return cartesian_; }
+  /// Cartesian pose `index` that inverse kinematics did not reach: its row has the status
+  /// `unreachable` and no answers (its q columns hold the nearest q found).
+  [[nodiscard]] bool unreachable(std::size_t index) const { return cartesian_ && reached_[index] == 0; }
+  /// pose, [t,] [x, y, z, [qx, qy, qz, qw,]] q1..qn, [joint_step, over_max_step,] then the
+  /// summary (or, per fault, the fault set's) columns.
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
   /// True for the text columns (status, *_status, *_locked, locked); the others are numbers.
   [[nodiscard]] bool text_column(std::size_t c) const { return text_[c] != 0; }
@@ -86,6 +102,14 @@ class Plan {
   bool per_fault_;
   std::size_t count_ = 0;
   enum class Kind { Grid, Samples, Path } kind_ = Kind::Grid;
+  friend class RowWriter;
+  void solve_cartesian(const std::string& max_step);
+  bool cartesian_ = false, cartesian_path_ = false, cartesian_orientation_ = false;
+  std::vector<std::array<double, 7>> cartesian_values_;  // x, y, z, qx, qy, qz, qw per pose, as given
+  std::vector<JointVector> ik_q_;                       // the inverse kinematics' answers (rad, m)
+  std::vector<char> reached_;
+  std::vector<double> step_;  // largest revolute change from the previous pose, scenario unit (NaN: none)
+  double max_step_ = 0.0;     // scenario unit
   std::vector<analysis::GridAxis> axes_;
   std::vector<double> lo_, hi_;
   std::uint64_t seed_ = 0;
@@ -119,6 +143,7 @@ class RowWriter {
   std::size_t unreachable_ = 0;        // poses whose force the arm cannot make
   std::size_t first_unreachable_ = 0;  // the first one's global index
   bool unreachable_is_error_ = false;  // they got the status force_unreachable
+  std::size_t unreachable_ik_ = 0;     // Cartesian poses inverse kinematics did not reach
 };
 
 /// Poses [begin, end) of `plan` as one whole document (header, rows, end): what

@@ -198,7 +198,7 @@ def simulate(scenario):
     return pd.read_csv(io.StringIO(csv_text), float_precision="round_trip"), json.loads(summary)
 
 
-def _pose_spec(grid=None, samples=None, seed=None, path=None) -> dict:
+def _pose_spec(grid=None, samples=None, seed=None, path=None, cartesian_grid=None, max_step=None) -> dict:
     """The sweep's pose options as the C++ side takes them: the CLI's texts ("" = not given).
 
     Numbers are passed as their decimal text so that the library's reader (the CLI's) accepts
@@ -225,7 +225,23 @@ def _pose_spec(grid=None, samples=None, seed=None, path=None) -> dict:
             raise ValueError("grid: expected a text 'J:FROM:TO:COUNT[,...]' or a sequence of "
                              "(joint, from, to, count) with 1-based joints") from None
     return {"grid": grid or "", "samples": text(samples, "samples"), "seed": text(seed, "seed"),
-            "path": "" if path is None else _os.fspath(path), "path_text": None}
+            "path": "" if path is None else _os.fspath(path), "path_text": None,
+            "cartesian_grid": _cartesian_grid_text(cartesian_grid),
+            "max_step": "" if max_step is None else repr(float(max_step)) if not isinstance(max_step, str) else max_step}
+
+
+def _cartesian_grid_text(grid) -> str:
+    """``cartesian_grid`` as the CLI's ``--cartesian-grid`` text: a text, or a sequence of
+    ``(axis, from, to, count)`` with the axis ``"x"``, ``"y"`` or ``"z"``."""
+    if grid is None:
+        return ""
+    if isinstance(grid, str):
+        return grid
+    try:
+        return ",".join(f"{str(a)}:{float(f)!r}:{float(t)!r}:{_operator_index(c)}" for a, f, t, c in grid)
+    except (TypeError, ValueError):
+        raise ValueError("cartesian_grid: expected a text 'x:FROM:TO:COUNT[,...]' or a sequence of "
+                         "(axis, from, to, count) with the axis x, y or z") from None
 
 
 def _threads(threads) -> int:
@@ -254,7 +270,8 @@ def _frame(text: str, plan: dict):
     return df
 
 
-def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None, per_fault=False, strict=False):
+def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None, per_fault=False, strict=False,
+          cartesian_grid=None, max_step=None):
     """The scenario's fault table at many poses, as ``ftforce sweep`` (a pandas DataFrame).
 
     Exactly one of:
@@ -264,7 +281,16 @@ def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None,
       joint fastest), or a sequence of ``(J, FROM, TO, COUNT)``;
     * ``samples`` (with an optional ``seed``, default 0): N poses uniform within the joint
       limits, the same poses as ``--samples N --seed S`` on every machine;
-    * ``path``: a CSV file with the header ``q1,...,qn`` (optionally ``t`` first).
+    * ``path``: a CSV file with the header ``q1,...,qn`` (optionally ``t`` first), or TCP
+      poses ``x,y,z[,qx,qy,qz,qw]`` (m, base frame; the scenario's orientation when absent),
+      each turned into q by inverse kinematics seeded by the previous answer: the rows then
+      carry ``x, y, z[, qx, qy, qz, qw]`` before ``q1..qn`` and ``joint_step``,
+      ``over_max_step`` after (1 when a revolute joint moved more than ``max_step``, the
+      scenario's angle unit, default 10 deg, from the previous pose); a pose inverse kinematics
+      does not reach is a row with the status ``unreachable``;
+    * ``cartesian_grid``: ``"x:FROM:TO:COUNT[,y:...][,z:...]"`` as the CLI's
+      ``--cartesian-grid``, or a sequence of ``(axis, from, to, count)``: TCP positions (m)
+      at the scenario's TCP orientation, the axes not given at the scenario's TCP position.
 
     The other joints keep the scenario's q; each pose runs the scenario's fault sets and
     strategies with the torques ``J_task^T F``. The columns and values are the CLI's CSV, row
@@ -291,7 +317,7 @@ def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None,
 
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    spec = _pose_spec(grid, samples, seed, path)
+    spec = _pose_spec(grid, samples, seed, path, cartesian_grid, max_step)
     workers = _threads(threads)
     plan = _core._sweep_plan(scenario, per_fault=per_fault, **spec)
     text = _core._sweep_text(scenario, per_fault=per_fault, threads=workers, strict=bool(strict), **spec)

@@ -24,4 +24,6 @@ def to_markdown(document: Mapping[str, Any]) -> str: ...
 def to_latex(document: Mapping[str, Any]) -> str: ...
 def sweep(scenario: Union[Scenario, PathLike], grid: Optional[Grid] = None, samples: Optional[int] = None,
           seed: Optional[int] = None, path: Optional[PathLike] = None, threads: Optional[int] = None,
-          per_fault: bool = False, strict: bool = False) -> Any: ...  # a pandas.DataFrame
+          per_fault: bool = False, strict: bool = False,
+          cartesian_grid: Optional[Union[str, Sequence[Tuple[str, float, float, int]]]] = None,
+          max_step: Optional[float] = None) -> Any: ...  # a pandas.DataFrame

@@ -202,3 +202,57 @@ def test_batch_releases_the_gil():
     start, end = span["start"], span["end"]
     inside = [t for t in ticks if start + 0.2 * (end - start) < t < end - 0.2 * (end - start)]
     assert inside, "the main thread did not run during the batch"
+
+
+UR5E_TASK = ("task: {frame: tool, components: [fx, fy, fz], joints: [1, 2, 3, 4, 5, 6]}\n"
+             "manipulator: {force: [5, -5, 30]}\nhuman: {force: [2, 0, 10], limit: [15, 15, 25]}\n"
+             "faults: [[3], [2]]\n")
+
+
+def test_scenario_by_pose_solves_as_the_scenario_by_its_q():
+    ur5e = ftforce.robot("ur5e")
+    q = np.radians([20, -110, 100, -80, -90, 10])
+    T = ur5e.forward_kinematics(q)
+    x, y, z = T[:3, 3]
+    qx, qy, qz, qw = quaternion(T[:3, :3])
+    text = (f"robot: ur5e\nangle_unit: rad\npose:\n  position: [{x!r}, {y!r}, {z!r}]\n"
+            f"  orientation: {{quaternion: [{qx!r}, {qy!r}, {qz!r}, {qw!r}]}}\n" + UR5E_TASK)
+    by_pose = ftforce._core.load_scenario_text(text, "pose.yaml")
+    reached = by_pose.chain.forward_kinematics(by_pose.q)
+    np.testing.assert_allclose(reached, T, atol=1e-9)
+    assert by_pose.notes and by_pose.notes[0].startswith("pose: inverse kinematics gave q = [")
+    by_q = ftforce._core.load_scenario_text(
+        "robot: ur5e\nangle_unit: rad\nq: [" + ", ".join(repr(float(v)) for v in by_pose.q) + "]\n" + UR5E_TASK,
+        "pose.yaml")
+    assert by_q.notes == []
+    assert ftforce.solve_scenario(by_pose) == ftforce.solve_scenario(by_q)
+    with pytest.raises(ftforce.ScenarioError, match=r"pose.yaml:4: pose: inverse kinematics did not reach"):
+        ftforce._core.load_scenario_text("robot: ur5e\nangle_unit: rad\n\npose: {position: [4, 0, 0]}\n" + UR5E_TASK,
+                                         "pose.yaml")
+
+
+def test_cartesian_sweep_rows_reach_their_poses(tmp_path):
+    scenario = ftforce._core.load_scenario_text(
+        "robot: ur5e\nangle_unit: deg\nq: [20, -110, 100, -80, -90, 10]\n" + UR5E_TASK, "push.yaml")
+    start = scenario.chain.forward_kinematics(np.radians([20, -110, 100, -80, -90, 10]))
+    points = [start[:3, 3] + [0, dy, 0] for dy in np.linspace(-0.1, 0.1, 11)] + [np.array([3.0, 0, 0])]
+    path = tmp_path / "line.csv"
+    path.write_text("x,y,z\n" + "".join(f"{p[0]!r},{p[1]!r},{p[2]!r}\n" for p in points))
+    df = ftforce.sweep(scenario, path=path, threads=2)
+    assert list(df.columns[:13]) == ["pose", "x", "y", "z"] + [f"q{j}" for j in range(1, 7)] + [
+        "joint_step", "over_max_step", "rank"]
+    assert list(df["status"][:-1] != "unreachable") == [True] * 11 and df["status"].iloc[-1] == "unreachable"
+    for k in range(11):
+        T = scenario.chain.forward_kinematics(np.radians(df.loc[k, [f"q{j}" for j in range(1, 7)]].to_numpy(float)))
+        np.testing.assert_allclose(T[:3, 3], points[k], atol=1e-9)
+        np.testing.assert_allclose(T[:3, :3], start[:3, :3], atol=1e-9)
+    assert (df["joint_step"][1:11] < 10).all() and (df["over_max_step"][1:11] == 0).all()
+    flagged = ftforce.sweep(scenario, path=path, threads=1, max_step=1e-9)
+    assert (flagged["over_max_step"][1:11] == 1).all()
+    text = ftforce.sweep(scenario, cartesian_grid="x:0.25:0.75:3,z:0.3:0.5:2")
+    tuples = ftforce.sweep(scenario, cartesian_grid=[("x", 0.25, 0.75, 3), ("z", 0.3, 0.5, 2)])
+    assert text.equals(tuples) and len(text) == 6 and list(text["x"]) == [0.25, 0.25, 0.5, 0.5, 0.75, 0.75]
+    with pytest.raises(ValueError, match="the axis 'w' is not x, y or z"):
+        ftforce.sweep(scenario, cartesian_grid="w:0:1:2")
+    with pytest.raises(ValueError, match="--max-step needs a Cartesian --path"):
+        ftforce.sweep(scenario, grid="2:0:1:2", max_step=5)

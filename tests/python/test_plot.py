@@ -475,6 +475,7 @@ EXAMPLE_PNGS = {
     "06_simulation_timeline.py": ["simulation_case2.png"],
     "07_fault_ranking.py": ["fault_ranking_puma560_case2.png"],
     "08_path_profile.py": ["path_profile_puma560_case2.png"],
+    "09_cartesian_line.py": ["cartesian_line_ur5e.png"],
 }
 
 
