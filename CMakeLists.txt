@@ -94,6 +94,7 @@ set(FTFORCE_CORE_SOURCES
   src/scenario_analysis.cpp
   src/scenario_cartesian.cpp
   src/scenario_robot.cpp
+  src/scenario_schema.cpp
   src/scenario_simulation.cpp
   src/scenario_state.cpp
   src/yaml_reader.cpp

@@ -42,11 +42,11 @@ std::string q_text(const JointVector& q, const Chain& chain, const Units& units)
 
 Tool read_tool(Reader& r, const Item& item, const Chain& chain, const Units& units) {
   r.expect_map(item, "a map {offset: {xyz: [x, y, z], rpy: [r, p, y]}, payload: {mass: kg, com: [x, y, z]}}");
-  r.check_keys(item, {"offset", "payload"});
+  check_schema_keys(r, item, "tool");
   Tool tool;
   if (std::optional<Item> offset = r.find(item, "offset")) {
     r.expect_map(*offset, "a map {xyz: [x, y, z], rpy: [r, p, y]}");
-    r.check_keys(*offset, {"xyz", "rpy"});
+    check_schema_keys(r, *offset, "tool.offset");
     Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
     Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
     if (std::optional<Item> v = r.find(*offset, "xyz")) xyz = vector3(r, *v, "x, y, z of the TCP in the flange frame, m");
@@ -57,7 +57,7 @@ Tool read_tool(Reader& r, const Item& item, const Chain& chain, const Units& uni
   }
   if (std::optional<Item> payload = r.find(item, "payload")) {
     r.expect_map(*payload, "a map {mass: kg, com: [x, y, z]}");
-    r.check_keys(*payload, {"mass", "com"});
+    check_schema_keys(r, *payload, "tool.payload");
     const Item mass = r.require(*payload, "mass", "kg, >= 0");
     tool.mass = r.number(mass);
     if (tool.mass < 0.0) r.fail(mass, "must be >= 0 (kg), got " + echo_number(tool.mass));
@@ -75,7 +75,7 @@ Tool read_tool(Reader& r, const Item& item, const Chain& chain, const Units& uni
 PoseQ read_pose(Reader& r, const Item& item, const std::optional<Item>& seed_item, const Chain& chain,
                 const Units& units, std::vector<std::string>& warnings) {
   r.expect_map(item, "a map {position: [x, y, z], orientation: {quaternion: [qx, qy, qz, qw]} or {rpy: [r, p, y]}, keep: [...]}");
-  r.check_keys(item, {"position", "orientation", "keep"});
+  check_schema_keys(r, item, "pose");
   Scenario::PoseGoal goal;
   goal.line = item.key_line;
   const Eigen::Vector3d position =
@@ -84,7 +84,7 @@ PoseQ read_pose(Reader& r, const Item& item, const std::optional<Item>& seed_ite
   goal.position_only = true;
   if (std::optional<Item> o = r.find(item, "orientation")) {
     r.expect_map(*o, "a map {quaternion: [qx, qy, qz, qw]} or {rpy: [r, p, y]}");
-    r.check_keys(*o, {"quaternion", "rpy"});
+    check_schema_keys(r, *o, "pose.orientation");
     const std::optional<Item> quaternion = r.find(*o, "quaternion");
     const std::optional<Item> rpy = r.find(*o, "rpy");
     if (quaternion && rpy) r.fail(rpy->key_line, rpy->path, "give quaternion or rpy, not both");

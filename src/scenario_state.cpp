@@ -4,6 +4,7 @@
 // Room: scenario reader. May touch chain, task, solver options, limits.
 #include "scenario_sections.hpp"
 
+#include "ftforce/scenario_schema.hpp"
 #include "suggest.hpp"
 #include "text.hpp"
 
@@ -21,6 +22,10 @@ std::string components_why(const ForceTask& task) {
 }
 
 }  // namespace
+
+void check_schema_keys(const Reader& r, const Item& item, std::string_view map, std::string_view form) {
+  r.check_keys(item, scenario_schema::keys_of(map, form));
+}
 
 std::string joints_text(const std::vector<int>& joints) {
   std::vector<std::string> numbers;
@@ -88,7 +93,7 @@ ForceTask read_task(Reader& r, const std::optional<Item>& item, const Chain& cha
   task.joints.clear();
   if (item) {
     r.expect_map(*item, "a map with frame, components, joints, weights");
-    r.check_keys(*item, {"frame", "components", "joints", "weights"});
+    check_schema_keys(r, *item, "task");
     if (std::optional<Item> frame = r.find(*item, "frame")) {
       task.frame = r.word(*frame, "frame", {"tool", "base"}) == "tool" ? Frame::Tool : Frame::Base;
     }
@@ -109,8 +114,11 @@ ForceTask read_task(Reader& r, const std::optional<Item>& item, const Chain& cha
         task.components.push_back(c);
       }
     }
-    if (std::optional<Item> joints = r.find(*item, "joints")) {
-      const std::vector<Item> items = r.list(*joints, "a list of joints (numbers from 1, or names)");
+    // `all` is every joint of the chain, as an absent key (and as `faults: all`).
+    std::optional<Item> joints = r.find(*item, "joints");
+    if (joints && yaml::is_word(*joints, "all")) joints.reset();
+    if (joints) {
+      const std::vector<Item> items = r.list(*joints, "a list of joints (numbers from 1, or names), or the word all");
       if (items.empty()) {
         r.fail(*joints, "the list is empty: name the joints that produce the force (or omit the key for all)");
       }
@@ -144,7 +152,7 @@ ForceTask read_task(Reader& r, const std::optional<Item>& item, const Chain& cha
 
 void read_manipulator(Reader& r, const Item& item, const ForceTask& task, Cooperation& state, SolverOptions& options) {
   r.expect_map(item, "a map with force or torque (and optionally torque_limit)");
-  r.check_keys(item, {"force", "torque", "torque_limit"});
+  check_schema_keys(r, item, "manipulator");
   const std::size_t m = task.components.size();
   const std::size_t nt = task.joints.size();
   std::optional<Item> force = r.find(item, "force");
@@ -166,7 +174,9 @@ void read_manipulator(Reader& r, const Item& item, const ForceTask& task, Cooper
     state.torque = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
   }
   if (std::optional<Item> limit = r.find(item, "torque_limit")) {
-    yaml::LimitItem value(r, *limit, "expected {min: [...], max: [...]}, a list of symmetric limits, or none; got ");
+    yaml::LimitItem value(r, *limit,
+                          "expected a number (every task joint), a list of symmetric limits, {min: ..., max: ...}, "
+                          "or none; got ");
     limits::Spec spec;
     spec.size = nt;
     for (int j : task.joints) spec.labels.push_back("joint " + std::to_string(j + 1));
@@ -184,13 +194,15 @@ void read_manipulator(Reader& r, const Item& item, const ForceTask& task, Cooper
 
 void read_human(Reader& r, const Item& item, const ForceTask& task, Cooperation& state) {
   r.expect_map(item, "a map with force and limit");
-  r.check_keys(item, {"force", "limit"});
+  check_schema_keys(r, item, "human");
   const std::size_t m = task.components.size();
   const std::string why = components_why(task);
   const std::vector<double> force = r.numbers(r.require(item, "force", "N, per task component"), m, why);
   state.human_force = Eigen::Map<const Eigen::VectorXd>(force.data(), static_cast<Eigen::Index>(m));
   const Item limit = r.require(item, "limit", "bound on |human force| per component, {min: [...], max: [...]} or none");
-  yaml::LimitItem value(r, limit, "expected a list of symmetric limits, {min: [...], max: [...]} or none; got ");
+  yaml::LimitItem value(r, limit,
+                        "expected a number (every component), a list of symmetric limits, {min: ..., max: ...} or "
+                        "none; got ");
   limits::Spec spec;
   spec.size = m;
   for (Component c : task.components) spec.labels.emplace_back(to_string(c));
