@@ -82,6 +82,8 @@ set(FTFORCE_CORE_SOURCES
   src/dh_table.cpp
   src/robots.cpp
   src/kinematics.cpp
+  src/ik.cpp
+  src/cartesian.cpp
   src/task_fault.cpp
   src/bvls.cpp
   src/solver.cpp
@@ -90,6 +92,7 @@ set(FTFORCE_CORE_SOURCES
   src/bundled.cpp
   src/scenario.cpp
   src/scenario_analysis.cpp
+  src/scenario_cartesian.cpp
   src/scenario_robot.cpp
   src/scenario_schema.cpp
   src/scenario_simulation.cpp
@@ -201,6 +204,7 @@ add_executable(ftforce_cli
   apps/ftforce/cmd_faults.cpp
   apps/ftforce/cmd_sweep.cpp
   apps/ftforce/cmd_simulate.cpp
+  apps/ftforce/cmd_ik.cpp
 )
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce ftforce_sim CLI11::CLI11 nlohmann_json::nlohmann_json)

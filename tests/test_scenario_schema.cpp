@@ -116,6 +116,11 @@ std::vector<UnknownIn> unknown_key_cases() {
       "angle_unit: deg\nq: [10, 20]\nmanipulator: {force: [1, 1, 0]}\nhuman: {force: [0, 0, 0], limit: [5, 5, 0]}\n"
       "faults: [[1]]\n";
   const std::string sim = base + "simulation:\n";
+  // The base with its `q:` line replaced by a `pose:` map of these lines.
+  const auto by_pose = [&base](const std::string& lines) {
+    const std::size_t at = base.find("\nq: ") + 1;
+    return base.substr(0, at) + "pose:\n" + lines + base.substr(base.find('\n', at) + 1);
+  };
   return {
       {"", "", base + "zzzzzz: 1\n", ""},
       {"task", "", with_unknown_key_in("task", base), "task"},
@@ -137,6 +142,13 @@ std::vector<UnknownIn> unknown_key_cases() {
       {"simulation.human", "", sim + "  fault: {joints: [2]}\n  human: {zzzzzz: 1}\n", "simulation.human"},
       {"simulation.controller", "", sim + "  fault: {joints: [2]}\n  controller: {zzzzzz: 1}\n",
        "simulation.controller"},
+      // ik's sections (src/scenario_cartesian.cpp): the tool, and a pose in place of q.
+      {"tool", "", base + "tool:\n  zzzzzz: 1\n", "tool"},
+      {"tool.offset", "", base + "tool: {offset: {zzzzzz: 1}}\n", "tool.offset"},
+      {"tool.payload", "", base + "tool: {payload: {zzzzzz: 1}}\n", "tool.payload"},
+      {"pose", "", by_pose("  position: [0.3, 0.2, 0.4]\n  zzzzzz: 1\n"), "pose"},
+      {"pose.orientation", "", by_pose("  position: [0.3, 0.2, 0.4]\n  orientation: {zzzzzz: 1}\n"),
+       "pose.orientation"},
   };
 }
 
