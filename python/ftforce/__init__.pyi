@@ -7,7 +7,7 @@ from ._core import (MAX_DOF as MAX_DOF, MAX_TASK as MAX_TASK, Chain as Chain, Re
                     Scenario as Scenario, ScenarioError as ScenarioError, SimulationError as SimulationError,
                     Solver as Solver, Status as Status, __version__ as __version__, dh as dh,
                     robot as robot, robot_names as robot_names, Tool as Tool, IkSolver as IkSolver,
-                    IkStatus as IkStatus, IkResult as IkResult, ik as ik)
+                    IkStatus as IkStatus, ik as ik)
 
 PathLike = Union[str, os.PathLike]
 
