@@ -111,7 +111,8 @@ def test_every_public_name_has_an_entry_and_a_stub(module_name):
     for file in STUB_FILES[module_name]:
         described = importlib.import_module(STUB_MODULES[file])
         names, _ = _stub_tree(module_name, file)
-        for name in sorted(names - TYPE_ALIASES):
+        # A name with a leading underscore is a stub-only type (the namespace ik returns): no runtime object.
+        for name in sorted(n for n in names - TYPE_ALIASES if not n.startswith("_")):
             if not hasattr(described, name):
                 problems.append(f"python/ftforce/{file} names `{name}`, which {described.__name__} does not have")
     if problems:

@@ -93,9 +93,14 @@ def _observed(kind: str, tmp) -> tuple[dict[str, set[str]], list[str]]:
         path = tmp / "path.csv"
         path.write_text("t,q1,q2,q3,q4,q5,q6\n0,25,60,10,0,0,0\n1,25,60,20,0,0,0\n")
         no_state = _case2_variant(tmp, "sweep_no_state.yaml", "force: [5, 10, 5]", "force: [5, 10, 25]")
+        cartesian = tmp / "cartesian.csv"
+        cartesian.write_text("t,x,y,z,qx,qy,qz,qw\n0,-0.4,-0.13,0.25,0.7071067811865476,0.7071067811865476,0,0\n")
         for args in (["examples/scenarios/paper_case2.yaml", "--grid", "2:0:90:2"],
                      ["examples/scenarios/paper_case2.yaml", "--path", str(path)],
-                     [str(no_state), "--samples", "2"]):
+                     [str(no_state), "--samples", "2"],
+                     # Cartesian rows (x,y,z; qx..qw; joint_step, over_max_step): a path of TCP poses
+                     ["examples/scenarios/ur5e_push_line.yaml", "--path", "examples/paths/ur5e_push_line.csv"],
+                     ["examples/scenarios/ur5e_push_line.yaml", "--path", str(cartesian)]):
             runs.append(["sweep", *args, *extra, "--format", "json"])
             document = reference.run_json(CLI, runs[-1], SOURCE_DIR)
             out.setdefault(reference.TOP, set()).update(reference.column_names(document["columns"]))
