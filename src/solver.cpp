@@ -48,6 +48,11 @@ constexpr double kFastCondition = 1e6;
 constexpr double kRankMargin = 4.0;
 // Largest 2-norm condition bound k * kappa_1 of a square Pk inverted by LU (no squaring).
 constexpr double kFastConditionLu = 1e8;
+// A warm-started answer farther than kWarmReach times the problem's own scale from the
+// origin is not kept (Solver::warm_answer_holds), nor one whose residual exceeds doing
+// nothing's by more than kWarmSlack (relative).
+constexpr double kWarmReach = 100.0;
+constexpr double kWarmSlack = 1e-12;
 
 // Eigen's heap guard around the solve path (FTFORCE_EIGEN_NO_MALLOC builds only).
 struct NoMallocScope {
@@ -743,14 +748,37 @@ void Solver::optimal_strategy(Result& out) noexcept {
   // all but a thin band without s_max(P) itself (an SVD in the fast path).
   const double noise_hi = kNoiseFloor * p_frobenius_;
   const double noise_lo = noise_hi / std::sqrt(static_cast<double>(std::max(rank_, 1)));
+  // Also powerless: a column below rank_tolerance times the largest healthy one. The later
+  // stages minimise ||scale .* y|| over a block, and bvls judges rank relative to that
+  // objective's largest column (bvls::kRankTol = 1e-11): with column scales 1e11 apart it
+  // would drop real directions and stop short of the least change. Such a joint needs 1e10
+  // times the others' torque for the same force, which the rank decision calls nothing too.
+  double largest = 0.0;
+  for (int k = 0; k < h_; ++k) largest = std::max(largest, pk_.col(k).norm());
+  const double weak = task_.rank_tolerance * largest;
   for (int k = 0; k < h_; ++k) {
     const double norm = pk_.col(k).norm();
-    const bool powerless = norm <= noise_lo || (norm <= noise_hi && !(norm > kNoiseFloor * p_largest()));
+    const bool powerless = norm <= noise_lo || norm <= weak || (norm <= noise_hi && !(norm > kNoiseFloor * p_largest()));
     if (powerless) {
       powerless_ |= 1u << k;
     } else {
       scale_[k] = 1.0 / norm;
       pk_scaled_.col(k) = pk_.col(k) * scale_[k];
+    }
+  }
+  if (!pk_fast_ && reduced_rank_ < std::min(h_, m_)) {
+    // Rank deficient: the optimum sees Pk as its rank decision left it (the singular values
+    // pinv(Pk) drops are zero here too). Otherwise a direction the decision calls null, e.g.
+    // two joint axes aligned to 1e-11, still pins the later stages' equality to bvls (whose
+    // own rank test keeps it), and the split of the torque between those joints would be
+    // wherever the active set's path left it: history, not the least torque change.
+    const auto& sv = svd_k_.singularValues();
+    const auto& left = svd_k_.matrixU();
+    const auto& right = svd_k_.matrixV();
+    pk_scaled_.setZero(m_, h_);
+    for (int k = 0; k < h_; ++k) {
+      if ((powerless_ >> k) & 1u) continue;
+      for (int i = 0; i < reduced_rank_; ++i) pk_scaled_.col(k) += (sv[i] * right(k, i) * scale_[k]) * left.col(i);
     }
   }
   lo_.resize(nv);
@@ -821,6 +849,31 @@ bool Solver::optimal_human_route() noexcept {
   return true;
 }
 
+// A warm-started box problem's answer is kept only when it is one a cold start could give:
+// optimal (not capped), no worse than doing nothing (y = 0, the cold start, leaves the
+// residual -d), and not far out: the active set's path from a stale working set can end at a
+// distant minimiser along a near-null direction of the columns (near a singularity, where
+// the column scaling changed by orders of magnitude since the set was stored), where the
+// rounding of every later stage grows with |y| and the certificate's tolerances with it.
+// "Far" is against the problem's own scale: the unconstrained least-norm change u0 =
+// pinv(Pk) d (scaled) and |d|; a cold start stays near it. Otherwise the caller solves
+// again from the cold start in the same call (docs/architecture.md, "History-free").
+bool Solver::warm_answer_holds(bvls::Status s, const bvls::Problem& pb) const noexcept {
+  if (s != bvls::Status::Optimal) return false;
+  const double d_norm = pb.d.norm();
+  if (!(bvls_result_.residual.norm() <= d_norm * (1.0 + kWarmSlack))) return false;
+  // The problem's own scale: |y_j| |C e_j| <= |d| for the smallest column, unless columns cancel.
+  double smallest = kInf;
+  for (Eigen::Index j = 0; j < pb.C.cols(); ++j) {
+    const double c = pb.C.col(j).norm();
+    if (c > 0.0) smallest = std::min(smallest, c);
+  }
+  const double natural = d_norm / smallest;
+  double reach = 0.0;
+  for (Eigen::Index j = 0; j < bvls_result_.x.size(); ++j) reach = std::max(reach, std::abs(bvls_result_.x[j]));
+  return reach <= kWarmReach * natural;
+}
+
 bool Solver::optimal_robot_route(std::uint32_t locked) noexcept {
   bvls::Problem& pb = problem_;
   const int nv = h_ + m_;
@@ -864,6 +917,14 @@ bool Solver::optimal_robot_route(std::uint32_t locked) noexcept {
   const int cap = options_.max_iterations > 0 ? options_.max_iterations : -1;
   const bool warm = warm_robot_.valid[locked];
   bvls::Status s = bvls::solve_box(pb, warm ? warm_robot_.active[locked].data() : nullptr, bvls_ws_, bvls_result_, cap);
+  int route_iterations = bvls_result_.iterations;
+  if (warm && !warm_answer_holds(s, pb)) {
+    // The warm start did not pay (see warm_answer_holds): the cold start decides, as for a
+    // fresh Solver, in the same buffers.
+    s = bvls::solve_box(pb, nullptr, bvls_ws_, bvls_result_, cap);
+    route_iterations += bvls_result_.iterations;
+  }
+  bvls_result_.iterations = route_iterations;
   if (s != bvls::Status::Optimal) return false;  // capped or refused: take the general path
   warm_robot_.active[locked] = bvls_result_.active;
   warm_robot_.valid[locked] = true;
@@ -913,18 +974,27 @@ bool Solver::optimal_robot_route(std::uint32_t locked) noexcept {
   }
   if (stage3) {
     // Otherwise stage 3 proper: min ||U|| on that affine set within the box.
+    // In the unscaled U, as the general path's later stages (see optimal_stages).
     pb.E = pk_scaled_;
+    for (int k = 0; k < h_; ++k) pb.E.col(k) /= scale_[k];
     pb.f = pb.d - remainder;
-    pb.C.setZero(h_, h_);
-    for (int k = 0; k < h_; ++k) pb.C(k, k) = scale_[k];
+    pb.C.setIdentity(h_, h_);
     pb.d.setZero(h_);
-    x_stage_ = bvls_result_.x;
+    for (int k = 0; k < h_; ++k) {
+      pb.lo[k] = lo_[k] * scale_[k];
+      pb.hi[k] = hi_[k] * scale_[k];
+    }
+    x_stage_ = bvls_result_.x.head(h_).cwiseProduct(scale_.head(h_));
     s = bvls::solve(pb, x_stage_, bvls_result_.active.data(), bvls_ws_, bvls_result_, cap);
     iterations += bvls_result_.iterations;
     if (static_cast<int>(s) < 0) return false;
   }
   x_opt_.resize(nv);
-  x_opt_.head(h_) = bvls_result_.x.head(h_).cwiseProduct(scale_.head(h_));
+  if (stage3) {
+    x_opt_.head(h_) = bvls_result_.x.head(h_);  // already unscaled
+  } else {
+    x_opt_.head(h_) = bvls_result_.x.head(h_).cwiseProduct(scale_.head(h_));
+  }
   x_opt_.tail(m_) = remainder;
   bvls_result_.iterations = iterations;
   return true;
@@ -954,10 +1024,15 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
   bvls::Status s;
   if (route_start_valid_) {
     s = bvls::solve(pb, route_start_, route_active_.data(), bvls_ws_, bvls_result_, cap);
+    iterations = bvls_result_.iterations;
   } else {
     s = bvls::solve_box(pb, warm ? warm_.active[locked].data() : nullptr, bvls_ws_, bvls_result_, cap);
+    iterations = bvls_result_.iterations;
+    if (warm && !warm_answer_holds(s, pb)) {
+      s = bvls::solve_box(pb, nullptr, bvls_ws_, bvls_result_, cap);  // cold, as a fresh Solver
+      iterations += bvls_result_.iterations;
+    }
   }
-  iterations = bvls_result_.iterations;
   capped = s == bvls::Status::IterationLimit;
   if (static_cast<int>(s) < 0) {
     iterations = -1;
@@ -1002,12 +1077,21 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
   // later stages run on the rows that stay independent, with the weak bounds free, and their
   // answer is kept if its jump is within the tolerance of stage 1's; else the exact stages.
   // The variables in `mask` held at stage 1's answer, the others in their box.
+  // The later stages run on the unscaled x = scale .* y (their objective is the unscaled
+  // change, an identity over its block): with the scaled y their objective would be
+  // diag(scale), whose columns can be 1e9 apart (a joint barely moving the task force), and
+  // bvls's rank test, relative to the largest column, would then drop real directions and
+  // stop short of the least change. Their equality keeps stage 1's rows, columns unscaled.
+  x1_ = y1_.cwiseProduct(scale_);
   const auto hold_at_y1 = [&](std::uint32_t mask) {
     for (int j = 0; j < nv; ++j) {
       const bool fix = ((mask >> j) & 1u) != 0;
-      pb.lo[j] = fix ? y1_[j] : lo_[j];
-      pb.hi[j] = fix ? y1_[j] : hi_[j];
+      pb.lo[j] = fix ? x1_[j] : lo_[j] * scale_[j];
+      pb.hi[j] = fix ? x1_[j] : hi_[j] * scale_[j];
     }
+  };
+  const auto unscale_equality = [&]() {
+    for (int j = 0; j < nv; ++j) pb.E.col(j) /= scale_[j];
   };
   const bool near_tie = tie > 0.0 && jump1 > 0.0 && (fixed | weak) != 0 && (independent_rows(fixed) || weak != 0);
   if (near_tie) {
@@ -1017,11 +1101,12 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
     pb.E.resize(tie_row_count_, nv);
     for (int i = 0; i < tie_row_count_; ++i) pb.E.row(i) = stage1_c_.row(tie_rows_[static_cast<std::size_t>(i)]);
     pb.f.noalias() = pb.E * y1_;
+    unscale_equality();
     hold_at_y1(fixed);
     bool relaxed_capped = false;
     later_stages(false, relaxed_capped, iterations);
     tie_residual_ = stage1_d_;
-    tie_residual_.noalias() -= stage1_c_ * bvls_result_.x;
+    tie_residual_.noalias() -= stage1_c_ * x_opt_.cwiseQuotient(scale_);
     if (tie_residual_.norm() <= jump1 + tie) {
       capped = capped || relaxed_capped;
       return;
@@ -1030,6 +1115,7 @@ void Solver::optimal_stages(std::uint32_t locked, bool& capped, int& iterations)
   const bvls::Matrix& stage1 = near_tie ? stage1_c_ : pb.C;  // pb.C is still stage 1's otherwise
   pb.E = stage1;
   pb.f.noalias() = stage1 * y1_;
+  unscale_equality();
   hold_at_y1(fixed | weak);
   later_stages(stage3_implied, capped, iterations);
 }
@@ -1041,7 +1127,7 @@ void Solver::later_stages(bool stage3_implied, bool& capped, int& iterations) no
   const bool human_first_stage = options_.prefer == Prefer::Robot;
   // From stage 1's answer and working set (also after a relaxed attempt: the exact stages
   // then start where they would have without it).
-  bvls_result_.x = y1_;
+  bvls_result_.x = x1_;
   bvls_result_.active = y1_active_;
   for (int stage = 0; stage < (stage3_implied ? 1 : 2); ++stage) {
     const bool minimise_human = (stage == 0) == human_first_stage;
@@ -1055,9 +1141,9 @@ void Solver::later_stages(bool stage3_implied, bool& capped, int& iterations) no
       const int fixed_size = minimise_human ? h_ : m_;
       for (int j = fixed_begin; j < fixed_begin + fixed_size; ++j) pb.lo[j] = pb.hi[j] = x_stage_[j];
     }
-    // The objective is the unscaled change: ||scale .* y|| over the block.
+    // The objective is the change over the block, ||x_block|| (x unscaled).
     pb.C.setZero(size, nv);
-    for (int j = 0; j < size; ++j) pb.C(j, begin + j) = scale_[begin + j];
+    for (int j = 0; j < size; ++j) pb.C(j, begin + j) = 1.0;
     pb.d.setZero(size);
     const bvls::Status s = bvls::solve(pb, x_stage_, bvls_result_.active.data(), bvls_ws_, bvls_result_, cap);
     iterations += bvls_result_.iterations;
@@ -1068,7 +1154,7 @@ void Solver::later_stages(bool stage3_implied, bool& capped, int& iterations) no
       break;
     }
   }
-  x_opt_ = bvls_result_.x.cwiseProduct(scale_);  // back to x = [U; dh]
+  x_opt_ = bvls_result_.x;  // x = [U; dh]
 }
 
 bool Solver::independent_rows(std::uint32_t fixed) noexcept {

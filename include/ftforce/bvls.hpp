@@ -87,6 +87,8 @@ inline constexpr double kMultiplierTol = 1e-11;
 /// After this many consecutive iterations that change the working set without
 /// moving x, ties are broken by smallest index (Bland) until x moves again.
 inline constexpr int kBlandAfter = 3;
+inline constexpr double kGapTol = 1e-8;
+inline constexpr double kGapNoise = 4.0;
 
 /// Default iteration cap used when max_iterations < 0.
 inline constexpr int default_max_iterations(int n, int me) noexcept { return 10 * (n + me) + 20; }
@@ -499,7 +501,8 @@ class ActiveSetSolver {
       }
 
       compute_multipliers();
-      const int release = choose_release(bland);
+      int release = choose_release(bland);
+      if (release < 0) release = gap_release(bland);
       if (release < 0) return finish(Status::Optimal, res);
       ws_.state[static_cast<std::size_t>(release)] = Bound::Free;
       factored_ = false;
@@ -1216,6 +1219,49 @@ class ActiveSetSolver {
       if (bland) return static_cast<int>(j);
       if (v > best_v) {
         best_v = v;
+        best = static_cast<int>(j);
+      }
+    }
+    return best;
+  }
+
+  // A bound held with a wrong-sign multiplier that the relative test above calls zero, but
+  // whose release could lower the objective by more than kGapTol of its scale (v times the
+  // distance to the other bound bounds that decrease) and whose multiplier exceeds the
+  // rounding of the gradient at x: far from the origin (a warm start on a bound 1e7 away
+  // along a near-null direction) g_scale grows with |x| and hides it.
+  int gap_release(bool bland) const noexcept {
+    const double gain_tol = kGapTol * ws_.r.squaredNorm();
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    const double gamma = static_cast<double>(n_ + 2) * eps;
+    double e[kMaxRows];
+    bool e_ready = false;
+    int best = -1;
+    double best_gain = 0.0;
+    for (Index j = 0; j < n_; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      if (ws_.no_release[ju]) continue;
+      const Bound b = ws_.state[ju];
+      if (b != Bound::Lower && b != Bound::Upper) continue;
+      const double v = wrong_sign(b, ws_.mu[j]);
+      if (!(v > 0.0)) continue;
+      const double gain = v * (pb_.hi[j] - pb_.lo[j]);
+      if (!(gain > gain_tol)) continue;
+      if (!e_ready) {
+        for (Index i = 0; i < m_; ++i) {
+          double s = std::abs(pb_.d[i]) + std::abs(ws_.r[i]);
+          for (Index k = 0; k < n_; ++k) s += std::abs(pb_.C(i, k) * ws_.x[k]);
+          e[i] = s;
+        }
+        e_ready = true;
+      }
+      double noise = 0.0;
+      for (Index i = 0; i < m_; ++i) noise += std::abs(pb_.C(i, j)) * e[i];
+      for (Index i = 0; i < me_; ++i) noise += std::abs(ws_.es(i, j) * ws_.lam[i]);
+      if (!(v > kGapNoise * gamma * noise)) continue;
+      if (bland) return static_cast<int>(j);
+      if (gain > best_gain) {
+        best_gain = gain;
         best = static_cast<int>(j);
       }
     }

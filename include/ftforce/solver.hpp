@@ -221,6 +221,9 @@ class Solver {
   void optimal_strategy(Result& out) noexcept;
   bool optimal_robot_route(std::uint32_t locked) noexcept;
   bool optimal_human_route() noexcept;
+  // Whether a warm-started box problem's answer (status s, in bvls_result_) may stand, or the
+  // cold start must decide.
+  bool warm_answer_holds(bvls::Status s, const bvls::Problem& pb) const noexcept;
   void optimal_stages(std::uint32_t locked, bool& capped, int& iterations) noexcept;
   // Stages 2 and 3 from stage 1's answer y1_, with the equality and bounds already in problem_.
   void later_stages(bool stage3_implied, bool& capped, int& iterations) noexcept;
@@ -282,6 +285,7 @@ class Solver {
   bvls::Vector x_stage_;                   // start point of each lexicographic stage
   bvls::Vector y1_;                        // stage 1's answer (scaled) and its working set
   std::array<bvls::Bound, bvls::kMaxVariables> y1_active_{};
+  bvls::Vector x1_;                        // stage 1's answer unscaled, scale_ .* y1_
   bvls::Matrix stage1_c_;                  // stage 1's C and d, kept when a near-tie is tried
   bvls::RowVector stage1_d_;
   bvls::Matrix tie_work_;                  // independent_rows' scratch (m x n)
