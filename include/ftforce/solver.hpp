@@ -144,8 +144,11 @@ class Solver {
   Status solve(const Cooperation& in, const FaultSet& faults, Strategy strategy, Result& out) noexcept;
   /// Forgets the working sets the optimum keeps from one solve to the next of the same
   /// fault set (its warm starts, which survive set_state). The optimum is the same either
-  /// way, but the last bits of its numbers depend on the path the active set took: after
-  /// this call they depend on the next state alone. noexcept, no heap.
+  /// way (a warm answer that is not optimal, worse than doing nothing or far out is solved
+  /// again cold in the same call; tests/test_history.cpp): the jump within the tie
+  /// tolerance, the efforts within 1e-5 relative where cond(Pk) <= 1e6, but the last bits
+  /// depend on the path the active set took: after this call they depend on the next state
+  /// alone. noexcept, no heap.
   void forget_warm_starts() noexcept;
 
   [[nodiscard]] const Chain& chain() const noexcept { return chain_; }
