@@ -79,9 +79,11 @@ add_library(ftforce
   src/analysis.cpp
   src/sweep.cpp
   src/simulation_report.cpp
+  src/sim/fault_controller.cpp
 )
 if(FTFORCE_WITH_MUJOCO)
-  target_sources(ftforce PRIVATE src/simulation.cpp)
+  target_sources(ftforce PRIVATE src/simulation.cpp src/sim/mjcf.cpp src/sim/hold_sensor.cpp src/sim/human.cpp
+                                 src/sim/summary.cpp src/sim/events.cpp)
   target_include_directories(ftforce PRIVATE ${FTFORCE_MUJOCO_INCLUDE_DIR})
   target_link_libraries(ftforce PRIVATE ${FTFORCE_MUJOCO_LIBRARY})
 else()

@@ -29,7 +29,7 @@ void run(benchmark::State& st, bool solver_in_loop) {
     return;
   }
   ftforce::Scenario s = ftforce::load_scenario_string(kCaseTwo, "bench", "");
-  if (!solver_in_loop) s.simulation->detection_delay = 10.0;  // never compensates
+  if (!solver_in_loop) s.simulation->fault.at = 0.999;  // the last step: one Solver call
   double simulated = 0.0;
   for (auto _ : st) {
     const ftforce::sim::Outcome o = ftforce::sim::simulate(s);

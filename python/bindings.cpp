@@ -764,11 +764,31 @@ std::string sweep_text(const Scenario& scenario, const std::string& grid, const 
 
 // The scenario's simulation as the CLI writes it: (CSV time series, summary JSON). The GIL
 // is released while MuJoCo runs; SimulationError becomes the module's SimulationError.
+// Ctrl-C (a pending Python signal, checked on this thread every 100 ms) stops the run and
+// raises KeyboardInterrupt.
 std::pair<std::string, std::string> simulate_text(const Scenario& scenario) {
   sim::Outcome outcome;
-  {
+  std::atomic<bool> stop{false};
+  bool interrupted = false;
+  auto last = std::chrono::steady_clock::now();
+  sim::RunOptions options;
+  options.stop = &stop;
+  options.progress = [&] {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < std::chrono::milliseconds(100)) return;
+    last = now;
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      stop.store(true);
+    }
+  };
+  try {
     py::gil_scoped_release release;
-    outcome = sim::simulate(scenario);
+    outcome = sim::simulate(scenario, options);
+  } catch (const sim::Interrupted&) {
+    if (interrupted) throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals set
+    throw;
   }
   return {sim::to_csv(outcome), sim::summary_json(outcome)};
 }

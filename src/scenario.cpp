@@ -419,7 +419,8 @@ class Parser {
   void parse_human(const Item& item, Scenario& s);
   void parse_faults(const Item& item, Scenario& s);
   void parse_simulation(const Item& item, Scenario& s);
-  sim::Softness parse_softness(const Item& map, sim::Softness defaults) const;
+  double positive(const Item& item, const std::string& unit) const;
+  double non_negative(const Item& item, const std::string& unit) const;
   double duration(const Item& item, bool allow_zero) const;
 
   std::string task_joints_text(const std::vector<int>& joints) const {
@@ -859,22 +860,22 @@ double Parser::duration(const Item& item, bool allow_zero) const {
   return value;
 }
 
-sim::Softness Parser::parse_softness(const Item& map, sim::Softness out) const {
-  if (std::optional<Item> k = find(map, "stiffness")) {
-    out.stiffness = number(*k);
-    if (out.stiffness <= 0.0) fail(*k, "must be > 0 (1/s^2), got " + number_text(out.stiffness));
-  }
-  if (std::optional<Item> b = find(map, "damping")) {
-    out.damping = number(*b);
-    if (out.damping < 0.0) fail(*b, "must be >= 0 (1/s), got " + number_text(out.damping));
-  }
-  return out;
+double Parser::positive(const Item& item, const std::string& unit) const {
+  const double value = number(item);
+  if (!(value > 0.0) || !std::isfinite(value)) fail(item, "must be > 0 " + unit + " and finite, got " + number_text(value));
+  return value;
+}
+
+double Parser::non_negative(const Item& item, const std::string& unit) const {
+  const double value = number(item);
+  if (!(value >= 0.0) || !std::isfinite(value)) fail(item, "must be >= 0 " + unit + " and finite, got " + number_text(value));
+  return value;
 }
 
 void Parser::parse_simulation(const Item& item, Scenario& s) {
   expect_map(item, "a map (duration, timestep, gravity, hold, fault, detection_delay, strategy, human, controller)");
   check_keys(item, {"duration", "timestep", "gravity", "hold", "fault", "detection_delay", "strategy", "human",
-                    "controller"});
+                    "controller", "motion_tolerance"});
   sim::Settings out;
   if (std::optional<Item> d = find(item, "duration")) out.duration = duration(*d, false);
   if (std::optional<Item> dt = find(item, "timestep")) {
@@ -888,12 +889,17 @@ void Parser::parse_simulation(const Item& item, Scenario& s) {
     out.gravity = boolean(*g);
   }
   if (std::optional<Item> hold = find(item, "hold")) {
-    expect_map(*hold, "a map such as {type: point, stiffness: 1.0e5, damping: 1.0e3}");
-    check_keys(*hold, {"type", "stiffness", "damping", "normal", "friction"});
+    expect_map(*hold, "a map such as {type: point, stiffness: 1.0e8, damping_ratio: 1}");
+    check_keys(*hold, {"type", "stiffness", "rotational_stiffness", "damping_ratio", "normal", "friction"});
     const std::string type = word(require(*hold, "type", "point, weld or wall"), "hold type", {"point", "weld", "wall"});
     out.hold.type = type == "point" ? sim::HoldType::Point : type == "weld" ? sim::HoldType::Weld : sim::HoldType::Wall;
     out.hold_given = true;
-    out.hold.softness = parse_softness(*hold, out.hold.softness);
+    if (std::optional<Item> k = find(*hold, "stiffness")) out.hold.stiffness = positive(*k, "N/m");
+    if (std::optional<Item> k = find(*hold, "rotational_stiffness")) {
+      if (out.hold.type != sim::HoldType::Weld) fail(*k, "only a weld hold has a rotational stiffness");
+      out.hold.rotational_stiffness = positive(*k, "N m/rad");
+    }
+    if (std::optional<Item> z = find(*hold, "damping_ratio")) out.hold.damping_ratio = non_negative(*z, "");
     std::optional<Item> normal = find(*hold, "normal");
     std::optional<Item> friction = find(*hold, "friction");
     if (out.hold.type == sim::HoldType::Wall) {
@@ -949,9 +955,10 @@ void Parser::parse_simulation(const Item& item, Scenario& s) {
   }
   if (std::optional<Item> brake = find(fault, "brake")) {
     if (out.fault.kind != sim::FaultKind::Brake) fail(*brake, "only kind: brake has a brake");
-    expect_map(*brake, "a map such as {stiffness: 1.0e5, damping: 1.0e3}");
-    check_keys(*brake, {"stiffness", "damping"});
-    out.fault.brake = parse_softness(*brake, out.fault.brake);
+    expect_map(*brake, "a map such as {stiffness: 1.0e6, damping_ratio: 1}");
+    check_keys(*brake, {"stiffness", "damping_ratio"});
+    if (std::optional<Item> k = find(*brake, "stiffness")) out.fault.brake.stiffness = positive(*k, "N m/rad");
+    if (std::optional<Item> z = find(*brake, "damping_ratio")) out.fault.brake.damping_ratio = non_negative(*z, "");
   }
   if (std::optional<Item> delay = find(item, "detection_delay")) out.detection_delay = duration(*delay, true);
   if (std::optional<Item> strategy = find(item, "strategy")) {
@@ -959,10 +966,15 @@ void Parser::parse_simulation(const Item& item, Scenario& s) {
     out.strategy = *strategy_from_string(name.c_str());
   }
   if (std::optional<Item> human = find(item, "human")) {
-    expect_map(*human, "a map such as {reaction_time: 0.2, time_constant: 0.1}");
-    check_keys(*human, {"reaction_time", "time_constant"});
+    expect_map(*human, "a map such as {reaction_time: 0.2, time_constant: 0.1, stiffness: 500, damping: 20}");
+    check_keys(*human, {"reaction_time", "time_constant", "stiffness", "damping", "rotational_stiffness",
+                        "rotational_damping"});
     if (std::optional<Item> r = find(*human, "reaction_time")) out.human.reaction_time = duration(*r, true);
     if (std::optional<Item> tc = find(*human, "time_constant")) out.human.time_constant = duration(*tc, true);
+    if (std::optional<Item> k = find(*human, "stiffness")) out.human.stiffness = non_negative(*k, "N/m");
+    if (std::optional<Item> b = find(*human, "damping")) out.human.damping = non_negative(*b, "N s/m");
+    if (std::optional<Item> k = find(*human, "rotational_stiffness")) out.human.rotational_stiffness = non_negative(*k, "N m/rad");
+    if (std::optional<Item> b = find(*human, "rotational_damping")) out.human.rotational_damping = non_negative(*b, "N m s/rad");
   }
   if (std::optional<Item> controller = find(item, "controller")) {
     expect_map(*controller, "a map such as {gravity_compensation: true, ramp: 0.0}");
@@ -991,6 +1003,14 @@ void Parser::parse_simulation(const Item& item, Scenario& s) {
     if (std::optional<Item> b = find(*controller, "null_damping")) {
       out.controller.null_damping = number(*b);
       if (out.controller.null_damping < 0.0) fail(*b, "must be >= 0 N m s/rad, got " + number_text(out.controller.null_damping));
+    }
+  }
+  if (std::optional<Item> tolerance = find(item, "motion_tolerance")) {
+    expect_map(*tolerance, "a map such as {position: 0.01, orientation: 2} (m, and the file's angle unit)");
+    check_keys(*tolerance, {"position", "orientation"});
+    if (std::optional<Item> p = find(*tolerance, "position")) out.motion_tolerance.position = positive(*p, "m");
+    if (std::optional<Item> o = find(*tolerance, "orientation")) {
+      out.motion_tolerance.orientation = positive(*o, angle_name_) * angle_factor_;
     }
   }
   s.simulation = out;

@@ -1,213 +1,66 @@
-// simulation.cpp — the fault in time with MuJoCo 2.2.2 (docs/simulation.md): the MJCF of a
-// Chain, the hold, the fault kinds, the controller with the real-time Solver in the loop,
-// the human's first-order response, and the summary against the static model.
-// Room: simulation layer. May touch MuJoCo (private), chain, kinematics, solver, scenario.
-// MuJoCo 2.2.2 specifics relied on (and checked by tests/test_simulation.cpp): eq_active
-// lives in mjModel, so a brake is an inactive joint equality switched on at run time; the
-// anchors of connect/weld are taken at qpos0, so every joint's `ref` is its start position.
+// simulation.cpp — the fault in time with MuJoCo 2.2.2 (docs/simulation.md): one run put
+// together from its pieces in src/sim/: the model (mjcf), the controller (FaultController,
+// the library's), the hold sensor, the human and the summary; here the static model the run
+// is compared with, the fault's injection into the motors, and the loop.
+// Room: simulation layer. May touch MuJoCo (private), chain, kinematics, solver, scenario,
+// and the pieces in src/sim/.
 #include "ftforce/simulation.hpp"
 
+#include "ftforce/fault_controller.hpp"
 #include "ftforce/kinematics.hpp"
+#include "ftforce/report.hpp"
+#include "sim/events.hpp"
+#include "sim/hold_sensor.hpp"
+#include "sim/human.hpp"
+#include "sim/mjcf.hpp"
+#include "sim/summary.hpp"
 
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <limits>
-#include <memory>
-#include <mutex>
-#include <sstream>
+#include <optional>
+#include <stdexcept>
+#include <string>
 
 namespace ftforce::sim {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// ---- MuJoCo's messages ---------------------------------------------------------------------
-// Without handlers MuJoCo writes MUJOCO_LOG.TXT into the working folder on a warning and
-// calls exit() on an error. The handlers are process-wide (MuJoCo has no other hook in
-// 2.2.2): warnings are collected for the running simulation of this thread, errors become
-// exceptions. Throwing through MuJoCo's C frames is what MuJoCo's own Python bindings do; it
-// relies on the unwind tables x86-64 and aarch64 compilers emit for C by default.
-thread_local std::vector<std::string>* t_warnings = nullptr;
-
-void on_warning(const char* message) {
-  if (t_warnings != nullptr && t_warnings->size() < 20) t_warnings->push_back(std::string("MuJoCo: ") + message);
-}
-[[noreturn]] void on_error(const char* message) { throw SimulationError(std::string("MuJoCo: ") + message); }
-
-void install_handlers() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mju_user_warning = on_warning;
-    mju_user_error = on_error;
-  });
-}
-
-struct ModelDeleter {
-  void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const noexcept { mj_deleteData(d); }
-};
-
-// ---- MJCF --------------------------------------------------------------------------------
-
-std::string num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v == 0.0 ? 0.0 : v);
-  return buffer;
-}
-std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
-std::string pose(const Transform& t) {
-  const Eigen::Quaterniond q(t.linear());
-  return "pos=\"" + vec(t.translation()) + "\" quat=\"" + num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " +
-         num(q.z()) + "\"";
-}
-
-// The documented light link of a model without inertials: 0.1 kg at the link frame's origin.
-constexpr double kLightMass = 0.1;
-constexpr double kLightInertia = 1.0e-4;
-// Rotor inertia of every joint (kg m^2): keeps light distal links stable at 1 kHz; no static effect.
-constexpr double kArmature = 0.01;
-
-// The chain the simulation and its controller use: the scenario's, with light links where
-// it has no inertials.
-Chain simulated_chain(const Chain& chain, std::vector<std::string>* warnings) {
-  if (chain.has_inertials()) return chain;
-  std::vector<Joint> joints = chain.joints();
-  for (Joint& joint : joints) {
-    if (joint.inertial) continue;
-    Inertial light;
-    light.mass = kLightMass;
-    light.inertia = Eigen::Matrix3d::Identity() * kLightInertia;
-    joint.inertial = light;
-  }
-  if (warnings != nullptr) {
-    warnings->push_back("robot '" + chain.name() +
-                        "' has no inertials for some links: the simulation gives each a light link of 0.1 kg at its "
-                        "link frame (docs/simulation.md)");
-  }
-  Chain out(chain.name(), std::move(joints), chain.base(), chain.tool(), chain.description());
-  return out.with_gravity(chain.gravity());
-}
-
-bool task_has_moments(const ForceTask& task) {
-  for (Component c : task.components) {
-    if (static_cast<int>(c) >= 3) return true;
-  }
-  return false;
-}
-
-std::string softness(const Softness& s) {
-  return "solref=\"" + num(-s.stiffness) + " " + num(-s.damping) + "\" solimp=\"0.99 0.999 0.001 0.5 2\"";
-}
-
-std::string build_mjcf(const Chain& chain, const ForceTask& task, const JointVector& q0, const Settings& settings,
-                       const Transform& tool_world) {
-  std::ostringstream x;
-  const Eigen::Vector3d g = settings.gravity ? chain.gravity() : Eigen::Vector3d::Zero();
-  x << "<mujoco model=\"ftforce\">\n"
-    << "  <compiler angle=\"radian\" balanceinertia=\"true\" boundmass=\"1e-6\" boundinertia=\"1e-9\"/>\n"
-    << "  <option timestep=\"" << num(settings.timestep) << "\" gravity=\"" << vec(g)
-    << "\" integrator=\"Euler\" jacobian=\"dense\" cone=\"elliptic\"/>\n"
-    << "  <worldbody>\n";
-  if (settings.hold.type == HoldType::Wall) {
-    // The plane through the contact point of the tool's sphere, facing the robot.
-    const Eigen::Vector3d n = settings.hold.normal.normalized();
-    const double radius = 0.01;
-    Transform plane = Transform::Identity();
-    plane.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
-    plane.translation() = tool_world.translation() - radius * n;
-    x << "    <geom name=\"wall\" type=\"plane\" size=\"5 5 0.1\" " << pose(plane) << " condim=\"3\" friction=\""
-      << num(settings.hold.friction) << " 0 0\" " << softness(settings.hold.softness) << "/>\n";
-  }
-  x << "    <body name=\"base\" " << pose(chain.base()) << ">\n";
-  std::string indent = "      ";
-  Transform placement = Transform::Identity();  // from the parent body's frame to this joint's 'before'
-  for (int i = 0; i < chain.dof(); ++i) {
-    const Joint& joint = chain.joint(i);
-    const bool revolute = joint.type == JointType::Revolute;
-    // The body frame is the motion frame at q = q0 (the joint's ref), so qpos is q itself.
-    Transform motion0 = placement * joint.before;
-    if (revolute) {
-      motion0 = motion0 * Eigen::AngleAxisd(joint.offset + q0[i], Eigen::Vector3d::UnitZ());
-    } else {
-      motion0 = motion0 * Eigen::Translation3d(0.0, 0.0, joint.offset + q0[i]);
-    }
-    const bool in_task = std::find(task.joints.begin(), task.joints.end(), i) != task.joints.end();
-    const double damping = in_task ? settings.controller.joint_damping
-                                   : settings.controller.joint_damping + settings.controller.hold_damping;
-    x << indent << "<body name=\"link" << i + 1 << "\" " << pose(motion0) << ">\n";
-    x << indent << "  <joint name=\"j" << i + 1 << "\" type=\"" << (revolute ? "hinge" : "slide")
-      << "\" axis=\"0 0 1\" ref=\"" << num(q0[i]) << "\" armature=\"" << num(kArmature) << "\" damping=\""
-      << num(damping) << "\" limited=\"false\"/>\n";
-    const Inertial& in = *joint.inertial;
-    const Eigen::Matrix3d r = joint.after.linear();
-    const Eigen::Vector3d com = joint.after * in.com;
-    const Eigen::Matrix3d inertia = r * in.inertia * r.transpose();
-    x << indent << "  <inertial pos=\"" << vec(com) << "\" mass=\"" << num(std::max(in.mass, 1e-6))
-      << "\" fullinertia=\"" << num(std::max(inertia(0, 0), 1e-9)) << " " << num(std::max(inertia(1, 1), 1e-9)) << " "
-      << num(std::max(inertia(2, 2), 1e-9)) << " " << num(inertia(0, 1)) << " " << num(inertia(0, 2)) << " "
-      << num(inertia(1, 2)) << "\"/>\n";
-    placement = joint.after;
-    indent += "  ";
-  }
-  // The tool: a body fixed to the last link, holding the hold's anchor (its origin).
-  x << indent << "<body name=\"tool\" " << pose(placement * chain.tool()) << ">\n";
-  if (settings.hold.type == HoldType::Wall) {
-    x << indent << "  <geom name=\"tip\" type=\"sphere\" size=\"0.01\" mass=\"0\" condim=\"3\" friction=\""
-      << num(settings.hold.friction) << " 0 0\"/>\n";
-  }
-  x << indent << "</body>\n";
-  for (int i = chain.dof() - 1; i >= 0; --i) {
-    indent.resize(indent.size() - 2);
-    x << indent << "</body>\n";
-  }
-  x << "    </body>\n  </worldbody>\n  <equality>\n";
-  if (settings.hold.type == HoldType::Point) {
-    x << "    <connect name=\"hold\" body1=\"tool\" body2=\"world\" anchor=\"0 0 0\" "
-      << softness(settings.hold.softness) << "/>\n";
-  } else if (settings.hold.type == HoldType::Weld) {
-    x << "    <weld name=\"hold\" body1=\"tool\" body2=\"world\" " << softness(settings.hold.softness) << "/>\n";
-  }
-  for (int i = 0; i < chain.dof(); ++i) {
-    x << "    <joint name=\"brake" << i + 1 << "\" joint1=\"j" << i + 1 << "\" polycoef=\"0 1 0 0 0\" active=\"false\" "
-      << softness(settings.fault.brake) << "/>\n";
-  }
-  x << "  </equality>\n</mujoco>\n";
-  return x.str();
-}
-
-std::unique_ptr<mjModel, ModelDeleter> load(const std::string& xml) {
-  install_handlers();
-  // MuJoCo 2.2.2 loads XML from a file name or a virtual file system: the text goes into a VFS.
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  const char* name = "ftforce_model.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {
-    throw SimulationError("MuJoCo: cannot make the model's virtual file");
-  }
-  const int index = mj_findFileVFS(vfs.get(), name);
-  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
-  char error[1000] = "";
-  mjModel* m = mj_loadXML(name, vfs.get(), error, sizeof error);
-  mj_deleteVFS(vfs.get());
-  if (m == nullptr) throw SimulationError(std::string("MuJoCo cannot load the generated model: ") + error);
-  return std::unique_ptr<mjModel, ModelDeleter>(m);
-}
-
-// ---- the run -------------------------------------------------------------------------------
+using detail::task_has_moments;
 
 Settings resolved(const Settings& in, const ForceTask& task) {
   Settings s = in;
   if (!s.hold_given) s.hold.type = task_has_moments(task) ? HoldType::Weld : HoldType::Point;
   return s;
+}
+
+std::string text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+// The steps of a run and the first steps at which the fault and its detection act.
+struct Schedule {
+  std::size_t steps = 0;
+  std::size_t fault_step = 0;
+  std::size_t detect_step = 0;
+};
+// The first step k with k * timestep >= t (the loop's test, with its 1e-12 s slack).
+std::size_t first_step(double t, double timestep) {
+  return static_cast<std::size_t>(std::max(0.0, std::ceil((t - 1e-12) / timestep)));
+}
+Schedule schedule(const Settings& s) {
+  Schedule out;
+  out.steps = static_cast<std::size_t>(std::llround(s.duration / s.timestep));
+  out.fault_step = first_step(s.fault.at, s.timestep);
+  out.detect_step = first_step(s.fault.at + s.detection_delay, s.timestep);
+  return out;
 }
 
 void check(const Settings& s, const Chain& chain, const ForceTask& task) {
@@ -226,6 +79,24 @@ void check(const Settings& s, const Chain& chain, const ForceTask& task) {
     }
   }
   if (!(s.fault.at > 0.0) || s.fault.at >= s.duration) bad("fault.at must lie in (0, duration)");
+  if (!(s.detection_delay >= 0.0) || !std::isfinite(s.detection_delay)) bad("detection_delay must be >= 0 s");
+  // The run has steps before the fault, at it and after the detection: else its numbers
+  // would be those of a fault that never acted.
+  const Schedule k = schedule(s);
+  if (k.steps < 2) {
+    bad("duration " + text(s.duration) + " s is shorter than two timesteps (" + text(s.timestep) +
+        " s): the run needs a step before the fault and one after it");
+  }
+  const double last = static_cast<double>(k.steps - 1) * s.timestep;
+  if (k.fault_step >= k.steps) {
+    bad("fault.at " + text(s.fault.at) + " s comes after the last step (t = " + text(last) + " s of duration " +
+        text(s.duration) + " s): the fault never acts");
+  }
+  if (k.detect_step >= k.steps) {
+    bad("detection_delay " + text(s.detection_delay) + " s puts the detection at " +
+        text(s.fault.at + s.detection_delay) + " s, after the last step (t = " + text(last) +
+        " s): the controller never compensates; make the duration longer or the delay shorter");
+  }
   if (s.hold.type == HoldType::Point && task_has_moments(task)) {
     bad("hold: point transmits no moment, and the task has moment components (use hold: weld)");
   }
@@ -235,140 +106,267 @@ void check(const Settings& s, const Chain& chain, const ForceTask& task) {
   if (chain.dof() > kMaxDof) bad("the chain has more joints than supported");
 }
 
+FaultControllerSettings controller_settings(const Settings& s) {
+  FaultControllerSettings c;
+  c.strategy = s.strategy;
+  c.gravity = s.gravity;
+  c.gravity_compensation = s.controller.gravity_compensation;
+  c.weight_lost = s.fault.kind == FaultKind::TorqueLoss;
+  c.ramp = s.controller.ramp;
+  c.solve_every = 1;  // rate 0: every step; else check() has made sure it fits
+  if (s.controller.rate != 0.0) (void)control_rate_fit(s.controller.rate, s.timestep, c.solve_every);
+  c.null_space = s.controller.null_space;
+  c.null_stiffness = s.controller.null_stiffness;
+  c.null_damping = s.controller.null_damping;
+  c.hold_stiffness = s.controller.hold_stiffness;
+  return c;
+}
+
+// What the static model predicts for this fault, beside the run: `ftforce solve`'s numbers
+// (the paper's Solver on the scenario's chain at the start) and the controller's own answer
+// at the start. `simulated` is the chain MuJoCo runs (its inertials give G).
+// Returns the force the task commands before the fault (F = P tau + hF); adds `ftforce
+// solve`'s warnings on the numbers (a force the arm cannot make, a pose near a singularity).
+TaskVector static_model(const Chain& chain, const Chain& simulated, const ForceTask& task, const Cooperation& state,
+                        const SolverOptions& options, const Settings& s, const FaultController& controller,
+                        Summary& sum, std::vector<std::string>& warnings) {
+  Solver paper(chain, task, options);
+  Result paper_result;
+  const Status paper_status = paper.solve(state, s.fault.joints, s.strategy, paper_result);
+  if (static_cast<int>(paper_status) < 0) {
+    throw SimulationError("simulation: the static solve at the start fails: " +
+                          report::explain(paper, state, paper_status, &s.fault.joints, s.strategy));
+  }
+  report::Report diagnosis = report::make_report(paper, state, chain.name());
+  report::FaultReport fault;
+  fault.faults = s.fault.joints;
+  fault.condition_number = paper.reduced_condition_number();
+  diagnosis.faults.push_back(fault);
+  report::add_diagnostic_warnings(diagnosis);
+  warnings.insert(warnings.end(), diagnosis.warnings.begin(), diagnosis.warnings.end());
+  // The prediction for the kind: the final jump with the lost torque the loop compensates.
+  Solver predictor = controller.solver();
+  Result predicted;
+  predictor.solve(controller.solver_state(), s.fault.joints, s.strategy, predicted);
+  Eigen::VectorXd static_jump = paper_result.jump_at_fault;
+  if (s.fault.kind == FaultKind::TorqueLoss && s.gravity) {
+    // -P_k (tau_k + G_k): with or without compensation the dead motor loses its weight share.
+    const JointVector g0 = gravity_torque(simulated, state.q);
+    for (std::size_t i = 0; i < task.joints.size(); ++i) {
+      const int j = task.joints[i];
+      if (s.fault.joints.contains(j)) static_jump -= paper.task_pinv().col(static_cast<Eigen::Index>(i)) * g0[j];
+    }
+  }
+  sum.paper_jump_at_fault = paper_result.jump_at_fault;
+  sum.static_jump_at_fault = static_jump;
+  sum.static_final_jump = paper_result.final_jump;
+  sum.predicted_final_jump = predicted.final_jump;
+  sum.redundant = controller.redundant();
+  sum.null_space = controller.null_space();
+  return paper.task_force();
+}
+
+// A hold that does not carry the commanded force before the fault (a weld on a force task
+// also takes the moments the task leaves free; a weld at a wrist singularity): every jump is
+// measured from the force it does carry, which the user must know.
+void check_force_before(const ForceTask& task, const Settings& s, const TaskVector& commanded,
+                        const Eigen::VectorXd& measured, std::vector<std::string>& warnings) {
+  double f2 = 0.0, m2 = 0.0, fc = 0.0, mc = 0.0;
+  for (Eigen::Index i = 0; i < commanded.size(); ++i) {
+    const bool moment = static_cast<int>(task.components[static_cast<std::size_t>(i)]) >= 3;
+    const double e = measured[i] - commanded[i];
+    (moment ? m2 : f2) += e * e;
+    (moment ? mc : fc) += commanded[i] * commanded[i];
+  }
+  const double force_off = std::sqrt(f2), moment_off = std::sqrt(m2);
+  if (force_off <= 0.01 * std::sqrt(fc) + 0.01 && moment_off <= 0.01 * std::sqrt(mc) + 0.001) return;
+  std::string measured_text, commanded_text;
+  for (Eigen::Index i = 0; i < commanded.size(); ++i) {
+    measured_text += (i ? ", " : "") + text(measured[i]);
+    commanded_text += (i ? ", " : "") + text(commanded[i]);
+  }
+  std::string message = "before the fault the hold carries [" + measured_text + "] where the task commands [" +
+                        commanded_text + "] (" + text(force_off) + " N" +
+                        (task_has_moments(task) ? ", " + text(moment_off) + " N m" : std::string()) +
+                        " away); the jumps are measured from what it carries: ";
+  if (s.hold.type == HoldType::Weld && !task_has_moments(task)) {
+    message += "a weld also takes the moments a force task leaves free (use hold: point)";
+  } else {
+    message += "the hold's constraint is not fixed by the joint torques at this pose (a weld at a wrist "
+               "singularity?), or the arm is still moving at the fault";
+  }
+  warnings.push_back(message);
+}
+
+// The motors' torque limits (dof entries): the scenario's torque_limit for the task joints
+// (as the Solver takes them), else the robot model's; none with torque_limit: none.
+void motor_limits(const Chain& chain, const ForceTask& task, const SolverOptions& options, JointVector& lo,
+                  JointVector& hi) {
+  const double inf = std::numeric_limits<double>::infinity();
+  lo.setConstant(chain.dof(), -inf);
+  hi.setConstant(chain.dof(), inf);
+  if (options.no_torque_limits) return;
+  for (int j = 0; j < chain.dof(); ++j) {
+    lo[j] = chain.joint(j).torque_min;
+    hi[j] = chain.joint(j).torque_max;
+  }
+  const std::size_t nt = task.joints.size();
+  if (static_cast<std::size_t>(options.torque_min.size()) == nt && static_cast<std::size_t>(options.torque_max.size()) == nt) {
+    for (std::size_t i = 0; i < nt; ++i) {
+      lo[task.joints[i]] = options.torque_min[static_cast<Eigen::Index>(i)];
+      hi[task.joints[i]] = options.torque_max[static_cast<Eigen::Index>(i)];
+    }
+  }
+}
+
+// Throws Interrupted when the run's stop flag is set.
+void poll(const RunOptions& run, std::size_t step, double t, double duration) {
+  if (run.progress && step % 1000 == 0) run.progress();
+  if (run.stop != nullptr && run.stop->load(std::memory_order_relaxed)) {
+    throw Interrupted("simulation: interrupted at t = " + text(t) + " s of " + text(duration) + " s");
+  }
+}
+
+// Every step: MuJoCo's warnings (it resets the state on a bad acceleration and carries on),
+// and the finiteness and size of what the run reads. A run that goes unstable stops here.
+class StabilityWatch {
+ public:
+  StabilityWatch(const mjData* d, const std::vector<std::string>& messages, const Settings& s)
+      : messages_(messages), seen_(messages.size()), settings_(s) {
+    for (int i = 0; i < mjNWARNING; ++i) counts_[static_cast<std::size_t>(i)] = d->warning[i].number;
+  }
+  void check(const mjData* d, int nv, double t, const TaskVector& force) const {
+    std::string what;
+    if (messages_.size() > seen_) {
+      what = "MuJoCo: " + messages_[seen_].substr(messages_[seen_].rfind("MuJoCo: ", 0) == 0 ? 8 : 0);
+    }
+    for (int i = 0; i < mjNWARNING && what.empty(); ++i) {
+      if (d->warning[i].number != counts_[static_cast<std::size_t>(i)]) what = "MuJoCo warning " + std::to_string(i);
+    }
+    for (int j = 0; j < nv && what.empty(); ++j) {
+      if (!std::isfinite(d->qpos[j]) || !std::isfinite(d->qvel[j])) {
+        what = "joint " + std::to_string(j + 1) + "'s position or velocity is not finite";
+      } else if (std::abs(d->qvel[j]) > kMaxJointSpeed) {
+        what = "joint " + std::to_string(j + 1) + " moves at " + text(d->qvel[j]) + " rad/s";
+      }
+    }
+    if (what.empty() && !force.allFinite()) what = "the task force is not finite";
+    if (what.empty()) return;
+    for (char& c : what) {
+      if (c == '\n' || c == '\r') c = ' ';
+    }
+    throw SimulationError("simulation: unstable at t = " + text(t) + " s (" + what + "): try a smaller timestep (now " +
+                          text(settings_.timestep) + " s) or a lower hold or brake stiffness");
+  }
+
+ private:
+  // Faster than any arm moves (about 10,000 rpm): only a diverging integration gets there.
+  static constexpr double kMaxJointSpeed = 1.0e3;
+  const std::vector<std::string>& messages_;
+  std::size_t seen_;
+  std::array<int, mjNWARNING> counts_{};
+  const Settings& settings_;
+};
+
 }  // namespace
 
 bool available() noexcept { return true; }
 
 std::string mjcf(const Chain& chain, const ForceTask& task, const Cooperation& state, const Settings& settings) {
-  const Chain model = simulated_chain(chain, nullptr);
+  const Chain model = detail::simulated_chain(chain, nullptr);
   const Settings s = resolved(settings, task);
-  return build_mjcf(model, task, state.q, s, tool_pose(model, state.q));
+  std::vector<std::string> warnings;
+  const detail::WarningScope scope(warnings);
+  std::string xml;
+  (void)detail::compile(model, task, state.q, s, &xml);
+  return xml;
 }
 
 Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperation& state,
-                 const SolverOptions& options, const Settings& settings_in) {
+                 const SolverOptions& options, const Settings& settings_in, const RunOptions& run) {
   Outcome out;
   out.settings = resolved(settings_in, task);
   const Settings& s = out.settings;
   check(s, input_chain, task);
-  const Chain chain = simulated_chain(input_chain, &out.warnings);
+  const Chain chain = detail::simulated_chain(input_chain, &out.warnings);
   const int n = chain.dof();
-  const int nt = static_cast<int>(task.joints.size());
   const int mt = static_cast<int>(task.components.size());
   for (Component c : task.components) out.components.emplace_back(ftforce::to_string(c));
   for (const Joint& joint : chain.joints()) out.joints.push_back(joint.name);
   if (state.q.size() != n) throw SimulationError("simulation: the state's q has the wrong size");
 
-  // The static model at the start: what `ftforce solve` prints for this fault and strategy.
-  Solver paper(input_chain, task, options);
-  Result paper_result;
-  const Status paper_status = paper.solve(state, s.fault.joints, s.strategy, paper_result);
-  if (static_cast<int>(paper_status) < 0) {
-    throw SimulationError(std::string("simulation: the static solve at the start fails: ") + ftforce::to_string(paper_status));
+  // The controller: the library's FaultController on the simulated chain (its G).
+  std::optional<FaultController> built;
+  try {
+    built.emplace(chain, task, options, state, controller_settings(s));
+  } catch (const std::invalid_argument& e) {
+    throw SimulationError(std::string("simulation: ") + e.what());
   }
-  const TaskJointVector tau = paper.torque();       // task torques before the fault (task order)
-  const TaskVector human0 = paper.human_force();
-  const bool gravity_comp = s.controller.gravity_compensation;
-  const bool gravity_on = s.gravity;
-  // G of the controller's model (the simulated chain's inertials), zero without gravity.
-  const auto gravity_of = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
-    if (!gravity_on) return Eigen::VectorXd::Zero(n);
-    return gravity_torque(chain, q);
-  };
-  const Eigen::VectorXd q0 = state.q;
-  const Eigen::VectorXd g0 = gravity_of(q0);
-  std::vector<int> task_index(static_cast<std::size_t>(n), -1);
-  for (int i = 0; i < nt; ++i) task_index[static_cast<std::size_t>(task.joints[static_cast<std::size_t>(i)])] = i;
-
-  // The controller's Solver. For torque_loss under gravity compensation the controller knows
-  // the motor gives nothing, so the lost torque is G_k + tau_k: it solves with the task
-  // torques tau + G (and bounds the motor torque tau + G + U directly).
-  const bool lose_weight = s.fault.kind == FaultKind::TorqueLoss && gravity_comp && gravity_on;
-  SolverOptions control_options = options;
-  if (lose_weight) control_options.gravity = false;
-  Solver control(input_chain, task, control_options);
-  Cooperation control_state = state;
-  control_state.manipulator_force.resize(0);
-  control_state.torque = tau;
-  if (lose_weight) {
-    for (int i = 0; i < nt; ++i) control_state.torque[i] += g0[task.joints[static_cast<std::size_t>(i)]];
-  }
-  // The prediction for the kind: dF0 and the final jump with the lost torque the loop sees.
-  Result predicted;
-  control.solve(control_state, s.fault.joints, s.strategy, predicted);
-  Eigen::VectorXd static_jump = paper_result.jump_at_fault;
-  if (s.fault.kind == FaultKind::TorqueLoss && gravity_on) {
-    // -P_k (tau_k + G_k): with or without compensation the dead motor loses its weight share.
-    static_jump = paper_result.jump_at_fault;
-    for (int j : s.fault.joints.joints()) {
-      static_jump -= paper.task_pinv().col(task_index[static_cast<std::size_t>(j)]) * g0[j];
-    }
-  }
-  out.summary.paper_jump_at_fault = paper_result.jump_at_fault;
-  out.summary.static_jump_at_fault = static_jump;
-  out.summary.static_final_jump = paper_result.final_jump;
-  out.summary.predicted_final_jump = predicted.final_jump;
-
-  // Redundancy: the task joints have a self-motion when rank(J_task) < nt.
-  const int rank = paper.rank();
-  out.summary.redundant = rank < nt;
-  const bool null_space = s.controller.null_space < 0 ? out.summary.redundant : s.controller.null_space == 1;
-  out.summary.null_space = null_space;
+  FaultController& controller = *built;
+  const TaskVector commanded =
+      static_model(input_chain, chain, task, state, options, s, controller, out.summary, out.warnings);
+  const double t_detect = s.fault.at + s.detection_delay;
+  (void)controller.detect(s.fault.joints, t_detect);
 
   // ---- MuJoCo ----
   std::vector<std::string> mujoco_warnings;
-  t_warnings = &mujoco_warnings;
-  struct Reset {
-    ~Reset() { t_warnings = nullptr; }
-  } reset;
-  const Transform tool0 = tool_pose(chain, q0);
-  const std::string xml = build_mjcf(chain, task, state.q, s, tool0);
-  auto model = load(xml);
-  mjModel* m = model.get();
-  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
+  const detail::WarningScope scope(mujoco_warnings);
+  const JointVector q0 = state.q;
+  const detail::CompiledModel compiled = detail::compile(chain, task, q0, s);
+  mjModel* m = compiled.model.get();
+  const detail::DataPtr data(mj_makeData(m));
   mjData* d = data.get();
   if (m->nv != n) throw SimulationError("simulation: the generated model has the wrong number of joints");
-  const int tool_body = mj_name2id(m, mjOBJ_BODY, "tool");
-  const int hold_eq = mj_name2id(m, mjOBJ_EQUALITY, "hold");
-  const int wall_geom = mj_name2id(m, mjOBJ_GEOM, "wall");
-  std::vector<int> brake_eq(static_cast<std::size_t>(n));
+  detail::HoldSensor sensor(m, s.hold.type, task);
+  std::array<int, kMaxDof> brake_eq{};
   for (int i = 0; i < n; ++i) {
     brake_eq[static_cast<std::size_t>(i)] = mj_name2id(m, mjOBJ_EQUALITY, ("brake" + std::to_string(i + 1)).c_str());
   }
   for (int i = 0; i < n; ++i) d->qpos[i] = q0[i];
   mj_forward(m, d);
+  for (const std::string& w : mujoco_warnings) out.warnings.push_back(w);
+  mujoco_warnings.clear();
+  const StabilityWatch watch(d, mujoco_warnings, s);
 
-  const std::vector<int> faulted = s.fault.joints.joints();
-  const auto is_faulted = [&](int j) { return s.fault.joints.contains(j); };
-  const double t_detect = s.fault.at + s.detection_delay;
-  const std::size_t steps = static_cast<std::size_t>(std::llround(s.duration / s.timestep));
-  // Timesteps per control step: the Solver runs on the first compensating step and every
-  // `control_every` after it; its answer is held in between (a digital controller's hold).
-  std::size_t control_every = 1;  // rate 0: every step; else check() has made sure it fits
-  if (s.controller.rate != 0.0) (void)control_rate_fit(s.controller.rate, s.timestep, control_every);
-  std::size_t compensating_steps = 0;
-  out.samples.reserve(steps);
+  const std::size_t steps = schedule(s).steps;
+  if (first_step(s.fault.at + s.human.reaction_time, s.timestep) >= steps) {
+    out.warnings.push_back("human.reaction_time " + text(s.human.reaction_time) + " s puts the human's reaction at " +
+                           text(s.fault.at + s.human.reaction_time) +
+                           " s, after the last step: their target stays the force before the fault");
+  }
+  TaskVector weights = TaskVector::Ones(mt);
+  if (task.weights.size() == static_cast<std::size_t>(mt)) {
+    for (int i = 0; i < mt; ++i) weights[i] = task.weights[static_cast<std::size_t>(i)];
+  }
+  detail::SummaryAccumulator summary(task, weights, steps, s.fault.at, t_detect);
+  detail::HumanModel human(task, controller.human_before(), state.human_min, state.human_max, s.human, s.fault.at,
+                           s.timestep);
+  JointVector torque_min, torque_max;
+  motor_limits(input_chain, task, options, torque_min, torque_max);
+  const Transform tool0 = tool_pose(chain, state.q);
+  detail::EventMonitor events(chain, task, s, torque_min, torque_max, tool0);
+  if (run.keep_series) out.samples.reserve(steps);
 
-  Eigen::MatrixXd jacp(3, n), jacr(3, n), j6(6, n);
-  Eigen::VectorXd qfrc(n), torque(n), q(n), qd(n);
-  Eigen::VectorXd human = Eigen::VectorXd(human0);
-  Eigen::VectorXd human_target = human;
-  TaskJointVector u = TaskJointVector::Zero(nt);
-  Result result;
+  ControlInput in;
+  in.q.setZero(n);
+  in.qd.setZero(n);
+  ControlOutput command;
+  JointVector torque(n);
+  TaskVector force(mt);
+  detail::Vector6 motion, rate, human_wrench;
   bool fault_on = false;
-  int worst_status = 0;
-  std::size_t last_before_detect = 0;
-  std::size_t last_before_fault = 0;
-  const Eigen::VectorXd hmin = state.human_min, hmax = state.human_max;
+  Status reported = Status::Ok;  // the worst failure already warned about
+  const bool tool_frame = task.frame == Frame::Tool;
 
   for (std::size_t step = 0; step < steps; ++step) {
     const double t = static_cast<double>(step) * s.timestep;
+    poll(run, step, t, s.duration);
     d->time = t;
-    const bool faulting = t >= s.fault.at - 1e-12;
-    if (faulting && !fault_on) {
+    if (t >= s.fault.at - 1e-12 && !fault_on) {
       fault_on = true;
       if (s.fault.kind == FaultKind::Brake) {
-        for (int j : faulted) {
+        for (int j = 0; j < n; ++j) {
+          if (!s.fault.joints.contains(j)) continue;
           const int e = brake_eq[static_cast<std::size_t>(j)];
           // Joint equality in 2.2.2: q1 - qpos0_1 = polycoef[0]; lock where the joint is now.
           m->eq_data[e * mjNEQDATA + 0] = d->qpos[j] - m->qpos0[j];
@@ -377,177 +375,115 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
       }
     }
     mj_step1(m, d);
+    sensor.kinematics(m, d);
+    in.t = t;
     for (int i = 0; i < n; ++i) {
-      q[i] = d->qpos[i];
-      qd[i] = d->qvel[i];
+      in.q[i] = d->qpos[i];
+      in.qd[i] = d->qvel[i];
     }
-    const Eigen::VectorXd g = gravity_comp ? gravity_of(q) : Eigen::VectorXd::Zero(n);
-    const bool compensating = t >= t_detect - 1e-12;
-    if (compensating && compensating_steps++ % control_every == 0) {
-      control_state.q = q;
-      Status st = control.set_state(control_state);
-      if (static_cast<int>(st) >= 0) st = control.solve(s.fault.joints, s.strategy, result);
-      if (static_cast<int>(st) < 0) {
-        if (worst_status >= 0) out.warnings.push_back(std::string("the controller's Solver answered ") + ftforce::to_string(st) +
-                                                      " at t = " + std::to_string(t) + " s; it keeps the last answer");
-        worst_status = std::min(worst_status, static_cast<int>(st));
-      } else {
-        worst_status = worst_status < 0 ? worst_status : std::max(worst_status, static_cast<int>(st));
-        u = result.torque_change;
-        human_target = result.human_force;
-      }
+    const Status st = controller.update(in, command);
+    if (command.solved && static_cast<int>(st) < 0 && static_cast<int>(st) < static_cast<int>(reported)) {
+      out.warnings.push_back(std::string("the controller's Solver answered ") + ftforce::to_string(st) +
+                             " at t = " + text(t) + " s; it keeps the last answer");
+      reported = st;
     }
-    const double ramp = !compensating ? 0.0 : (s.controller.ramp > 0.0 ? std::min(1.0, (t - t_detect) / s.controller.ramp) : 1.0);
-    // Null-space stabilisation: joint stiffness and damping projected onto the null space of
-    // the task Jacobian (all task joints), applied by the healthy ones.
-    Eigen::VectorXd stab = Eigen::VectorXd::Zero(nt);
-    if (null_space) {
-      const Jacobian jac = jacobian(chain, q, task.frame);
-      Eigen::MatrixXd jt(mt, nt);
-      for (int r = 0; r < mt; ++r) {
-        for (int c = 0; c < nt; ++c) {
-          jt(r, c) = jac(static_cast<int>(task.components[static_cast<std::size_t>(r)]), task.joints[static_cast<std::size_t>(c)]);
-        }
-      }
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(jt, Eigen::ComputeFullV);
-      const Eigen::VectorXd sv = svd.singularValues();
-      Eigen::MatrixXd nproj = Eigen::MatrixXd::Identity(nt, nt);
-      for (int k = 0; k < sv.size(); ++k) {
-        if (sv[k] > task.rank_tolerance * sv[0]) nproj -= svd.matrixV().col(k) * svd.matrixV().col(k).transpose();
-      }
-      Eigen::VectorXd e(nt), ed(nt);
-      for (int c = 0; c < nt; ++c) {
-        const int j = task.joints[static_cast<std::size_t>(c)];
-        e[c] = q[j] - q0[j];
-        ed[c] = qd[j];
-      }
-      stab = -nproj * (s.controller.null_stiffness * e + s.controller.null_damping * ed);
-    }
+    // The plant: a failed motor gives its weight share only (task_torque_loss) or nothing;
+    // every motor gives at most its limit.
     for (int j = 0; j < n; ++j) {
-      const int ti = task_index[static_cast<std::size_t>(j)];
-      double motor = 0.0;
-      if (ti < 0) {
-        motor = g[j] - s.controller.hold_stiffness * (q[j] - q0[j]);
-      } else if (fault_on && is_faulted(j)) {
-        motor = s.fault.kind == FaultKind::TaskTorqueLoss ? g[j] : 0.0;
-      } else {
-        motor = g[j] + tau[ti] + ramp * u[ti] + stab[ti];
+      double motor = command.torque[j];
+      if (fault_on && s.fault.joints.contains(j)) {
+        motor = s.fault.kind == FaultKind::TaskTorqueLoss ? command.gravity[j] : 0.0;
       }
-      torque[j] = motor;
-      d->qfrc_applied[j] = motor;
+      torque[j] = events.motor(t, j, motor);
+      d->qfrc_applied[j] = torque[j];
     }
+    // The human's hand on the tool: their force, from the tool's motion since the start.
+    const Eigen::Matrix3d& rot = sensor.tool_rotation();
+    const Eigen::Vector3d moved = sensor.tool_position() - tool0.translation();
+    const Eigen::AngleAxisd turned(rot * tool0.linear().transpose());
+    const detail::Vector6 velocity = sensor.tool_velocity(d);
+    motion.head<3>() = moved;
+    motion.tail<3>() = turned.angle() * turned.axis();
+    rate = velocity;
+    if (tool_frame) {
+      motion.head<3>() = rot.transpose() * motion.head<3>();
+      motion.tail<3>() = rot.transpose() * motion.tail<3>();
+      rate.head<3>() = rot.transpose() * velocity.head<3>();
+      rate.tail<3>() = rot.transpose() * velocity.tail<3>();
+    }
+    human.update(t, motion, rate, command.human_target);
+    human_wrench.setZero();
+    for (int i = 0; i < mt; ++i) human_wrench[static_cast<int>(task.components[static_cast<std::size_t>(i)])] = human.force()[i];
+    if (tool_frame) {
+      human_wrench.head<3>() = rot * human_wrench.head<3>();
+      human_wrench.tail<3>() = rot * human_wrench.tail<3>();
+    }
+    sensor.add_wrench(human_wrench, d->qfrc_applied);
     mj_step2(m, d);
+    // The wrench on the hold is the task force: the motors' and the human's hand together.
+    sensor.read(m, d);
+    sensor.task_force(force);
+    watch.check(d, n, t, force);
 
-    // The hold's generalized force on the arm, from its constraint rows (or contact rows).
-    qfrc.setZero();
-    const double* efc_j = d->efc_J;
-    for (int r = 0; r < d->nefc; ++r) {
-      bool hold_row = false;
-      if (d->efc_type[r] == mjCNSTR_EQUALITY && d->efc_id[r] == hold_eq) hold_row = true;
-      if (d->efc_type[r] >= mjCNSTR_CONTACT_FRICTIONLESS && wall_geom >= 0) {
-        const mjContact& c = d->contact[d->efc_id[r]];
-        hold_row = c.geom1 == wall_geom || c.geom2 == wall_geom;
-      }
-      if (!hold_row) continue;
-      for (int c = 0; c < n; ++c) qfrc[c] += efc_j[r * n + c] * d->efc_force[r];
-    }
-    // The robot's wrench on the hold at the tool point (world frame): J^T w = -qfrc_hold.
-    mj_jac(m, d, jacp.data(), jacr.data(), d->xpos + 3 * tool_body, tool_body);
-    // mj_jac writes row-major 3 x nv; Eigen is column-major: read it transposed.
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jp(jacp.data(), 3, n);
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jr(jacr.data(), 3, n);
-    Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
-    if (s.hold.type == HoldType::Weld) {
-      j6.topRows(3) = jp;
-      j6.bottomRows(3) = jr;
-      wrench = j6.transpose().completeOrthogonalDecomposition().solve(-qfrc);
-    } else {
-      // Force only: the 3 x 3 normal equations (Jp has full row rank wherever the hold is
-      // usable), a fixed-size solve instead of a decomposition on the heap every step.
-      const Eigen::Matrix3d gram = jp * jp.transpose();
-      wrench.head<3>() = gram.ldlt().solve(jp * (-qfrc));
-    }
-    // Into the task frame.
-    Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
-    if (task.frame == Frame::Tool) {
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) rot(r, c) = d->xmat[9 * tool_body + 3 * r + c];
-      }
-    }
-    Eigen::Matrix<double, 6, 1> local;
-    local.head<3>() = rot.transpose() * wrench.head<3>();
-    local.tail<3>() = rot.transpose() * wrench.tail<3>();
-
-    // The human: after the reaction time, first order toward the strategy's force, within limits.
-    if (t >= s.fault.at + s.human.reaction_time - 1e-12) {
-      const Eigen::VectorXd target = human_target.cwiseMax(hmin).cwiseMin(hmax);
-      if (s.human.time_constant > 0.0) {
-        human += (target - human) * std::min(1.0, s.timestep / s.human.time_constant);
-      } else {
-        human = target;
-      }
-    }
-
+    if (fault_on) events.human(t, human.at_limit(), human.wanted(), state.human_min, state.human_max);
+    events.joints(t, in.q);
+    events.tool(t, sensor.tool_position(), rot);
+    if (s.hold.type == HoldType::Wall) events.contact(t, sensor.in_contact());
     if (step + 1 == steps) {
-      out.summary.hold_wrench_world = wrench;
-      std::vector<double> raw;
-      for (int r = 0; r < d->nefc; ++r) {
-        if (d->efc_type[r] == mjCNSTR_EQUALITY && d->efc_id[r] == hold_eq) raw.push_back(d->efc_force[r]);
-      }
-      out.summary.hold_efc_force = Eigen::Map<Eigen::VectorXd>(raw.data(), static_cast<Eigen::Index>(raw.size()));
+      out.summary.hold_wrench_world = sensor.wrench_world();
+      const std::vector<double> raw = sensor.hold_efc_force(d);
+      out.summary.hold_efc_force = Eigen::Map<const Eigen::VectorXd>(raw.data(), static_cast<Eigen::Index>(raw.size()));
     }
-    Sample sample;
-    sample.t = t;
-    sample.force.resize(mt);
-    for (int r = 0; r < mt; ++r) sample.force[r] = local[static_cast<int>(task.components[static_cast<std::size_t>(r)])] + human[r];
-    sample.human = human;
-    sample.torque = torque;
-    sample.q = q;
-    sample.lock_torque = Eigen::VectorXd::Zero(n);
-    for (int r = 0; r < d->nefc; ++r) {
-      if (d->efc_type[r] != mjCNSTR_EQUALITY) continue;
-      for (int j = 0; j < n; ++j) {
-        if (d->efc_id[r] == brake_eq[static_cast<std::size_t>(j)]) sample.lock_torque[j] = d->efc_force[r] * efc_j[r * n + j];
-      }
+    summary.add(t, force, human.force(), sensor.lock_torque());
+    if (run.keep_series) {
+      Sample sample;
+      sample.t = t;
+      sample.force = force;
+      sample.human = human.force();
+      sample.torque = torque;
+      sample.q = in.q;
+      sample.lock_torque = sensor.lock_torque();
+      out.samples.push_back(std::move(sample));
     }
-    for (int i = 0; i < mt; ++i) {
-      if (!std::isfinite(sample.force[i])) throw SimulationError("simulation: the force became non-finite at t = " + std::to_string(t) + " s (unstable: try a smaller timestep or a softer hold)");
-    }
-    if (!faulting) last_before_fault = out.samples.size();
-    if (!compensating) last_before_detect = out.samples.size();
-    out.samples.push_back(std::move(sample));
   }
-  for (const std::string& w : mujoco_warnings) out.warnings.push_back(w);
 
   // ---- summary ----
   Summary& sum = out.summary;
-  sum.solver_status = static_cast<Status>(worst_status);
-  const Eigen::VectorXd before = out.samples[last_before_fault].force;
-  const Eigen::VectorXd end = out.samples.back().force;
-  sum.force_before = before;
-  sum.jump_at_fault = out.samples[last_before_detect].force - before;
-  sum.final_jump = end - before;
-  sum.band = s.band_relative * static_jump.norm() + s.band_absolute;
-  sum.settling_time = kNaN;
-  double settled_from = kNaN;
-  for (std::size_t i = out.samples.size(); i-- > 0;) {
-    const Sample& x = out.samples[i];
-    if (x.t < s.fault.at - 1e-12) break;
-    if ((x.force - end).norm() > sum.band) break;
-    settled_from = x.t;
+  sum.solver_status = controller.worst_status();
+  Eigen::VectorXd force_part = sum.static_jump_at_fault, moment_part = sum.static_jump_at_fault;
+  for (int i = 0; i < mt; ++i) (static_cast<int>(task.components[static_cast<std::size_t>(i)]) >= 3 ? force_part : moment_part)[i] = 0.0;
+  const double band = s.band_relative * force_part.norm() + s.band_absolute;
+  const double band_moment = s.band_relative * moment_part.norm() + s.band_absolute_moment;
+  summary.finish(band, band_moment, sum);
+  sum.human_min = state.human_min;
+  sum.human_max = state.human_max;
+  sum.events = events.events();
+  check_force_before(task, s, commanded, sum.force_before, out.warnings);
+  constexpr std::size_t kEventWarnings = 10;
+  for (std::size_t i = 0; i < sum.events.size() && i < kEventWarnings; ++i) {
+    out.warnings.push_back("t = " + text(sum.events[i].time) + " s: " + to_string(sum.events[i].kind) + ": " +
+                           sum.events[i].detail);
   }
-  if (!std::isnan(settled_from)) sum.settling_time = settled_from - s.fault.at;
-  for (const Sample& x : out.samples) {
-    if (x.t >= s.fault.at - 1e-12) sum.peak_jump_norm = std::max(sum.peak_jump_norm, (x.force - before).norm());
-    sum.human_peak = std::max(sum.human_peak, x.human.norm());
-    sum.brake_peak = std::max(sum.brake_peak, x.lock_torque.cwiseAbs().maxCoeff());
+  if (sum.events.size() > kEventWarnings) {
+    out.warnings.push_back(std::to_string(sum.events.size() - kEventWarnings) + " more events in the summary");
   }
   return out;
 }
 
-Outcome simulate(const Scenario& scenario) {
+Outcome simulate(const Scenario& scenario, const RunOptions& run) {
   if (!scenario.simulation) throw SimulationError(scenario.source + ": the scenario has no 'simulation:' section");
-  return simulate(scenario.chain, scenario.task, scenario.state, scenario.options, *scenario.simulation);
+  // The scenario's policy, as `ftforce solve` applies it: a force the arm cannot make is an
+  // error with `on_unreachable: error` (else the run's warnings name it).
+  if (scenario.unreachable_is_error) {
+    Solver probe(scenario.chain, scenario.task, scenario.options);
+    if (static_cast<int>(probe.set_state(scenario.state)) >= 0) {
+      const report::Report r = report::make_report(probe, scenario.state, scenario.chain.name());
+      if (r.force_unreachable) {
+        throw SimulationError(scenario.source + ": " + report::unreachable_force_problem(r) + " (on_unreachable: error)");
+      }
+    }
+  }
+  return simulate(scenario.chain, scenario.task, scenario.state, scenario.options, *scenario.simulation, run);
 }
 
 }  // namespace ftforce::sim

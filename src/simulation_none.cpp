@@ -12,9 +12,10 @@ namespace {
 
 bool available() noexcept { return false; }
 std::string mjcf(const Chain&, const ForceTask&, const Cooperation&, const Settings&) { unavailable(); }
-Outcome simulate(const Chain&, const ForceTask&, const Cooperation&, const SolverOptions&, const Settings&) {
+Outcome simulate(const Chain&, const ForceTask&, const Cooperation&, const SolverOptions&, const Settings&,
+                 const RunOptions&) {
   unavailable();
 }
-Outcome simulate(const Scenario&) { unavailable(); }
+Outcome simulate(const Scenario&, const RunOptions&) { unavailable(); }
 
 }  // namespace ftforce::sim

@@ -17,6 +17,7 @@ using Json = nlohmann::ordered_json;
 
 std::string number(double v) {
   if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.9g", v == 0.0 ? 0.0 : v);
   return buffer;
@@ -51,6 +52,12 @@ void row(const Sample& x, std::vector<double>& out) {
   for (int i = 0; i < x.lock_torque.size(); ++i) out.push_back(x.lock_torque[i]);
 }
 
+Json limit_json(const Eigen::VectorXd& v) {
+  Json a = Json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(number_json(v[i]));
+  return a;
+}
+
 Json summary_object(const Outcome& o) {
   const Summary& s = o.summary;
   const Settings& set = o.settings;
@@ -71,16 +78,42 @@ Json summary_object(const Outcome& o) {
   j["final_jump"] = vector_json(s.final_jump);
   j["static_final_jump"] = vector_json(s.static_final_jump);
   j["predicted_final_jump"] = vector_json(s.predicted_final_jump);
-  j["peak_jump_norm"] = s.peak_jump_norm;
+  // Norms by unit: N over the force components, N m over the moment components.
+  j["peak_force_jump"] = s.peak_force_jump;
+  j["final_force_jump_norm"] = s.final_force_jump_norm;
+  if (s.has_moments) {
+    j["peak_moment_jump"] = s.peak_moment_jump;
+    j["final_moment_jump_norm"] = s.final_moment_jump_norm;
+  }
+  if (!std::isnan(s.peak_weighted_jump)) j["peak_weighted_jump"] = s.peak_weighted_jump;
   j["settling_time"] = number_json(s.settling_time);
   j["settling_band"] = s.band;
-  j["human_peak"] = s.human_peak;
+  if (s.has_moments) j["settling_band_moment"] = s.band_moment;
+  j["human_peak"] = vector_json(s.human_peak);
+  j["human_min"] = limit_json(s.human_min);
+  j["human_max"] = limit_json(s.human_max);
   j["brake_peak"] = s.brake_peak;
   j["redundant"] = s.redundant;
   j["null_space"] = s.null_space;
   j["solver_status"] = ftforce::to_string(s.solver_status);
+  j["events"] = Json::array();
+  for (const Event& e : s.events) {
+    Json event;
+    event["time"] = e.time;
+    event["kind"] = to_string(e.kind);
+    event["detail"] = e.detail;
+    j["events"].push_back(std::move(event));
+  }
   j["warnings"] = o.warnings;
   return j;
+}
+
+// A CSV cell: quoted when it holds a comma, a quote or a line break.
+std::string cell(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
 }
 
 }  // namespace
@@ -90,6 +123,17 @@ const char* to_string(FaultKind kind) noexcept {
     case FaultKind::TaskTorqueLoss: return "task_torque_loss";
     case FaultKind::TorqueLoss: return "torque_loss";
     case FaultKind::Brake: return "brake";
+  }
+  return "?";
+}
+
+const char* to_string(EventKind kind) noexcept {
+  switch (kind) {
+    case EventKind::ContactLost: return "contact_lost";
+    case EventKind::HumanAtLimit: return "human_at_limit";
+    case EventKind::JointAtLimit: return "joint_at_limit";
+    case EventKind::TorqueAtLimit: return "torque_at_limit";
+    case EventKind::ToolMoved: return "tool_moved";
   }
   return "?";
 }
@@ -139,17 +183,28 @@ std::string to_json(const Outcome& o) {
 std::string summary_json(const Outcome& o) { return summary_object(o).dump(2) + "\n"; }
 
 std::string summary_csv(const Outcome& o) {
-  // One row per task component: the vectors side by side; the scalars repeat.
+  // One row per task component: the vectors side by side; the norms, peaks and bands of the
+  // row's unit (N for forces, N m for moments) and the scalars repeat. The events and the
+  // weighted peak follow as comment lines.
   const Summary& s = o.summary;
   std::string text =
-      "component,force_before,jump_at_fault,static_jump_at_fault,paper_jump_at_fault,final_jump,static_final_jump,"
-      "predicted_final_jump,peak_jump_norm,settling_time,human_peak\n";
+      "component,unit,force_before,jump_at_fault,static_jump_at_fault,paper_jump_at_fault,final_jump,"
+      "static_final_jump,predicted_final_jump,peak_jump,final_jump_norm,settling_band,settling_time,human_peak,"
+      "human_min,human_max\n";
   for (std::size_t i = 0; i < o.components.size(); ++i) {
     const int k = static_cast<int>(i);
-    text += o.components[i] + "," + number(s.force_before[k]) + "," + number(s.jump_at_fault[k]) + "," +
-            number(s.static_jump_at_fault[k]) + "," + number(s.paper_jump_at_fault[k]) + "," + number(s.final_jump[k]) +
-            "," + number(s.static_final_jump[k]) + "," + number(s.predicted_final_jump[k]) + "," +
-            number(s.peak_jump_norm) + "," + number(s.settling_time) + "," + number(s.human_peak) + "\n";
+    const bool moment = !o.components[i].empty() && o.components[i][0] == 'm';
+    text += o.components[i] + "," + (moment ? "N m" : "N") + "," + number(s.force_before[k]) + "," +
+            number(s.jump_at_fault[k]) + "," + number(s.static_jump_at_fault[k]) + "," +
+            number(s.paper_jump_at_fault[k]) + "," + number(s.final_jump[k]) + "," + number(s.static_final_jump[k]) +
+            "," + number(s.predicted_final_jump[k]) + "," + number(moment ? s.peak_moment_jump : s.peak_force_jump) +
+            "," + number(moment ? s.final_moment_jump_norm : s.final_force_jump_norm) + "," +
+            number(moment ? s.band_moment : s.band) + "," + number(s.settling_time) + "," + number(s.human_peak[k]) +
+            "," + number(s.human_min[k]) + "," + number(s.human_max[k]) + "\n";
+  }
+  if (!std::isnan(s.peak_weighted_jump)) text += "# peak_weighted_jump," + number(s.peak_weighted_jump) + "\n";
+  for (const Event& e : s.events) {
+    text += "# event," + number(e.time) + "," + to_string(e.kind) + "," + cell(e.detail) + "\n";
   }
   return text;
 }

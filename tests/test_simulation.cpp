@@ -63,12 +63,27 @@ TEST(Simulation, ForceBeforeTheFaultIsTheCommandedForceAtEveryPumaPose) {
   REQUIRE_MUJOCO();
   // Gravity on, compensated from ftforce's G(q): the hold sees exactly J^T-mapped F only when
   // the generated MJCF has the chain's kinematics and inertials (an independent check of the
-  // model: a wrong frame, offset or centre of mass shows up as a force error).
+  // model: a wrong frame, offset or centre of mass shows up as a force error). The hold is a
+  // spring, so the arm settles a little off its start (F / k, 1 um at the default 1e8 N/m):
+  // the reference is the force the motors' torques make at the pose it settled at,
+  // P(q) tau + the human's force, recomputed here by a Solver; and the commanded force to 1e-2.
   for (const std::string q : {"[25, 60, 10, 0, 0, 0]", "[10, 30, -40, 20, 15, 0]", "[-30, 80, -20, 0, -20, 30]"}) {
     const Scenario s = scenario_of(puma_force(q, "  duration: 0.6\n  fault: {joints: [2], at: 0.5}\n"));
     const sim::Outcome o = sim::simulate(s);
     const Eigen::VectorXd expected = Eigen::Vector3d(50, 80, 10);
-    EXPECT_LT((o.summary.force_before - expected).norm(), 1e-3) << q << ": " << text(o.summary.force_before);
+    EXPECT_LT((o.summary.force_before - expected).norm(), 1e-2) << q << ": " << text(o.summary.force_before);
+    ftforce::Solver solver(s.chain, s.task, s.options);
+    ASSERT_GE(static_cast<int>(solver.set_state(s.state)), 0);
+    const ftforce::TaskJointVector tau = solver.torque();
+    const sim::Sample& last = o.samples[o.samples.size() - 101];  // t = 0.499 s, the last before the fault
+    ASSERT_NEAR(last.t, 0.499, 1e-9);
+    ftforce::Cooperation at = s.state;
+    at.q = last.q;
+    at.manipulator_force.resize(0);
+    at.torque = tau;
+    ASSERT_GE(static_cast<int>(solver.set_state(at)), 0);
+    const Eigen::VectorXd made = Eigen::VectorXd(solver.manipulator_force()) + last.human;
+    EXPECT_LT((o.summary.force_before - made).norm(), 1e-3) << q << ": " << text(o.summary.force_before) << " vs " << text(made);
   }
 }
 
@@ -173,13 +188,14 @@ TEST(Simulation, ABrakeTakesPartOfTheJump) {
   const double jump = o.summary.jump_at_fault.norm();
   EXPECT_GT(jump, 0.0);
   EXPECT_LT(jump, r.jump_at_fault.norm());
-  // Measured on this model with the default brake and hold (both stiffness 1e5, damping 1e3):
-  // 25 % of dF0, along dF0. A stiffer brake takes more of the lost torque.
-  EXPECT_NEAR(jump / r.jump_at_fault.norm(), 0.254, 0.02);
+  // Measured on this model with the default brake (1e6 N m/rad) and hold (1e8 N/m), in series:
+  // 92 % of dF0, along dF0 (25 % with round two's brake and hold, about 1.5e7 N m/rad and
+  // 4e7 N/m in SI). A stiffer brake takes more of the lost torque.
+  EXPECT_NEAR(jump / r.jump_at_fault.norm(), 0.921, 0.02);
   EXPECT_GT(o.summary.jump_at_fault.normalized().dot(v(r.jump_at_fault).normalized()), 0.999);
   EXPECT_GT(o.summary.brake_peak, 1.0);
   Scenario stiff = scenario_of(case_two("brake", false) + "");
-  stiff.simulation->fault.brake.stiffness = 1.0e6;
+  stiff.simulation->fault.brake.stiffness = 1.0e8;
   const sim::Outcome o2 = sim::simulate(stiff);
   EXPECT_LT(o2.summary.jump_at_fault.norm(), jump);
 }
@@ -201,18 +217,19 @@ TEST(Simulation, WeldAwayFromTheWristSingularityGivesTheWrenchAndDF0) {
     const double scale = r.jump_at_fault.norm();
     EXPECT_LT((o.summary.jump_at_fault - v(r.jump_at_fault)).norm(), 0.02 * scale) << q5;
     EXPECT_LT((o.summary.final_jump - v(r.final_jump)).norm(), 0.02 * scale) << q5;
-    // MuJoCo 2.2.2's own efc_force of the weld: the force rows are the hold's force on the
-    // arm (minus the robot's), the rotation rows twice the hold's moment on the arm, taken
-    // about the world's origin (body2's), not the tool point. ftforce reads the wrench from
-    // the generalized force instead (J^T w = -qfrc_hold), which the commanded wrench above
-    // confirms.
+    // MuJoCo 2.2.2's own efc_force of the weld (anchored at the tool point, its rotation rows
+    // scaled by torquescale t): the force rows are the hold's force on the arm (minus the
+    // wrench on the hold), the rotation rows the hold's moment about the tool point times
+    // -2 / t, along it (not about the world's origin, as an anchor at body2's origin gave).
+    // ftforce reads the wrench from the generalized force instead (J^T w = -qfrc_hold),
+    // which the commanded wrench above confirms.
     const Eigen::VectorXd& raw = o.summary.hold_efc_force;
     const Eigen::VectorXd& w = o.summary.hold_wrench_world;
     ASSERT_EQ(raw.size(), 6);
     EXPECT_LT((raw.head<3>() + w.head<3>()).norm(), 1e-6 * w.head<3>().norm()) << text(raw) << " " << text(w);
-    const Eigen::Vector3d p = ftforce::tool_pose(s.chain, s.state.q).translation();
-    const Eigen::Vector3d about_origin = w.tail<3>() + p.cross(Eigen::Vector3d(w.head<3>()));
-    EXPECT_LT((raw.tail<3>() + 2.0 * about_origin).norm(), 1e-3 * about_origin.norm()) << text(raw) << " " << text(w);
+    const Eigen::Vector3d rot = raw.tail<3>(), moment = w.tail<3>();
+    EXPECT_LT(rot.normalized().dot(-moment.normalized()), 1.0 + 1e-9);
+    EXPECT_GT(rot.normalized().dot(-moment.normalized()), 1.0 - 1e-6) << text(raw) << " " << text(w);
   }
 }
 
@@ -290,6 +307,7 @@ TEST(Simulation, TheControllerRateHoldsTheSolversAnswerBetweenItsSteps) {
   // on, and still settles at the strategy's final jump; at the default it moves every step.
   Scenario s = scenario_of(case_two("task_torque_loss", false));
   s.simulation->controller.gravity_compensation = false;
+  s.simulation->controller.ramp = 0.0;  // a ramp would change the torque every step
   const ftforce::Result expected = static_result(s);
   const auto changes = [](const sim::Outcome& o, std::size_t from) {
     std::vector<std::size_t> at;
@@ -328,8 +346,7 @@ TEST(Simulation, MujocoWritesNoLogFileAndErrorsAreExceptions) {
   // and the run end with a SimulationError naming the instability.
   Scenario s = scenario_of(case_two("torque_loss", true));
   s.simulation->timestep = 0.01;
-  s.simulation->hold.softness.stiffness = 1e12;
-  s.simulation->hold.softness.damping = 0.0;
+  s.simulation->hold.stiffness = 1e30;
   std::string message;
   try {
     const sim::Outcome o = sim::simulate(s);
@@ -421,7 +438,8 @@ TEST(SimulationCli, SummaryJsonHasTheIssuesKeysAndMatchesTheLibrary) {
   ASSERT_EQ(run.status, 0) << run.err;
   const nlohmann::json j = nlohmann::json::parse(run.out);
   for (const char* key : {"jump_at_fault", "static_jump_at_fault", "paper_jump_at_fault", "final_jump",
-                          "static_final_jump", "peak_jump_norm", "settling_time", "human_peak"}) {
+                          "static_final_jump", "peak_force_jump", "final_force_jump_norm", "settling_time",
+                          "human_peak", "events"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   const sim::Outcome o = sim::simulate(ftforce::load_scenario_file(example));

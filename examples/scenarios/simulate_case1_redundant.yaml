@@ -24,7 +24,7 @@ gravity: false
 simulation:
   duration: 1.5
   gravity: false
-  hold: {type: point, stiffness: 1.0e5, damping: 1.0e3}
+  hold: {type: point, stiffness: 1.0e8, damping_ratio: 1.0}
   fault: {joints: [2], at: 0.5, kind: task_torque_loss}
   detection_delay: 0.01
   strategy: robot_first

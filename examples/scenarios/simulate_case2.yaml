@@ -24,9 +24,9 @@ simulation:
   duration: 2.0
   timestep: 0.001
   gravity: true
-  hold: {type: point, stiffness: 1.0e5, damping: 1.0e3}
+  hold: {type: point, stiffness: 1.0e8, damping_ratio: 1.0}
   fault: {joints: [2], at: 0.5, kind: task_torque_loss}
   detection_delay: 0.01
   strategy: robot_first
   human: {reaction_time: 0.2, time_constant: 0.1}
-  controller: {gravity_compensation: true, ramp: 0.0}
+  controller: {gravity_compensation: true, ramp: 0.02}

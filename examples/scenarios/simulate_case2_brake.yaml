@@ -22,8 +22,8 @@ strategies: [robot_first]
 simulation:
   duration: 1.5
   gravity: true
-  hold: {type: point, stiffness: 1.0e5, damping: 1.0e3}
-  fault: {joints: [2], at: 0.5, kind: brake, brake: {stiffness: 1.0e5, damping: 1.0e3}}
+  hold: {type: point, stiffness: 1.0e8, damping_ratio: 1.0}
+  fault: {joints: [2], at: 0.5, kind: brake, brake: {stiffness: 1.0e6, damping_ratio: 1.0}}
   detection_delay: 0.01
   strategy: robot_first
   human: {reaction_time: 0.2, time_constant: 0.1}

@@ -30,39 +30,60 @@ enum class HoldType {
 };
 const char* to_string(HoldType type) noexcept;
 
-/// A soft constraint of MuJoCo in its direct form, solref = [-stiffness, -damping]: the
-/// constraint's reference acceleration is -stiffness * violation - damping * velocity.
-struct Softness {
-  double stiffness = 1.0e5;  ///< 1/s^2
-  double damping = 1.0e3;    ///< 1/s
-};
-
+/// How the tool is held, in SI units; docs/simulation.md ("The hold") gives the mapping onto
+/// MuJoCo's soft constraints (solref, solimp, torquescale), which the tests check: a known
+/// force on a point hold of stiffness k moves it F/k.
 struct Hold {
   HoldType type = HoldType::Point;
-  Softness softness;
+  /// N/m: translational stiffness at the tool point (point and weld), or normal stiffness
+  /// of the wall's contact.
+  double stiffness = 1.0e8;
+  /// N m/rad: (Weld) rotational stiffness about the tool point.
+  double rotational_stiffness = 1.0e7;
+  /// Of the hold's mode as simulated (1: critical, no ringing).
+  double damping_ratio = 1.0;
   /// (Wall) the wall's outward normal in the base frame (towards the robot), unit length.
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   /// (Wall) the friction coefficient of the contact.
   double friction = 1.0;
 };
 
+/// (kind: brake) The brake of a failed joint, in SI units, mapped onto MuJoCo as the hold is.
+struct Brake {
+  double stiffness = 1.0e6;    ///< N m/rad (N/m for a prismatic joint)
+  double damping_ratio = 1.0;  ///< of the brake's mode as simulated
+};
+
 struct Fault {
   FaultSet joints;     ///< 0-based chain joints, all in the task
   double at = 0.5;     ///< s
   FaultKind kind = FaultKind::TaskTorqueLoss;
-  Softness brake;      ///< (Brake) the brake's stiffness and damping
+  Brake brake;         ///< (Brake) the brake's stiffness and damping
 };
 
+/// When the tool counts as moved (the event tool_moved): from its pose at the start.
+struct MotionTolerance {
+  double position = 0.01;                      ///< m
+  double orientation = 2.0 * 3.14159265358979323846 / 180.0;  ///< rad (2 deg)
+};
+
+/// The human: an impedance around the tool's start pose whose intended force follows a
+/// first-order loop toward their target (docs/simulation.md, "The human").
 struct Human {
-  double reaction_time = 0.2;   ///< s after the fault before the human starts to respond
-  double time_constant = 0.1;   ///< s, first-order response toward the strategy's human force
+  double reaction_time = 0.2;   ///< s after the fault before the human's target becomes the strategy's
+  double time_constant = 0.1;   ///< s, the first-order force loop (0: at once)
+  double stiffness = 500.0;     ///< N/m, on the force components (a relaxed human arm)
+  double damping = 20.0;        ///< N s/m
+  double rotational_stiffness = 5.0;  ///< N m/rad, on the moment components (a wrist)
+  double rotational_damping = 0.2;    ///< N m s/rad
 };
 
 struct Controller {
   /// The motors add G(q) from the model (the chain's inertials) to their torques.
   bool gravity_compensation = true;
-  /// s over which the compensating torque U is ramped in (0: at once).
-  double ramp = 0.0;
+  /// s over which the compensating torque U is ramped in (0: a step). The default keeps the
+  /// switch-on from exciting the arm and the hold (docs/simulation.md, "The switch-on").
+  double ramp = 0.02;
   /// Hz at which the controller's Solver runs (its U and human target are held between
   /// calls); 1 / rate must be a whole number of timesteps. 0: every timestep (1 kHz at the
   /// default timestep). G(q) and the joint-level PD terms act every timestep.
@@ -90,9 +111,13 @@ struct Settings {
   Strategy strategy = Strategy::RobotFirst;
   Human human;
   Controller controller;
-  /// Settling band: |F(t) - F(end)| <= band_relative * |static jump| + band_absolute.
+  MotionTolerance motion_tolerance;
+  /// Settling band: |F(t) - F(end)| <= band_relative * |static jump| + band_absolute over
+  /// the force components (N), and likewise over the moment components with
+  /// band_absolute_moment (N m).
   double band_relative = 0.02;
-  double band_absolute = 0.01;  ///< N
+  double band_absolute = 0.01;         ///< N
+  double band_absolute_moment = 0.001; ///< N m
 };
 
 /// How a control rate (Hz, Controller::rate when not 0) fits the physics step (s).
