@@ -118,9 +118,11 @@ def simulate(scenario):
     ``tau_<j>`` the motor torques, ``q_<j>`` the positions and ``lock_<j>`` the brake reaction
     torques per joint (1-based); ``summary`` the dict of ``ftforce simulate --summary --format
     json`` (``jump_at_fault`` beside ``static_jump_at_fault`` and ``paper_jump_at_fault``,
-    ``final_jump`` beside ``static_final_jump``, ``peak_jump_norm``, ``settling_time``,
-    ``human_peak``, ``fault_at``, ... ; jumps ``dF = F~ - F``). The GIL is released while it
-    runs. ``SimulationError`` (a ValueError) when it cannot run; see docs/simulation.md.
+    ``final_jump`` beside ``static_final_jump``, ``peak_force_jump`` in N and, for tasks with
+    moments, ``peak_moment_jump`` in N m, ``settling_time``, ``human_peak`` per component,
+    ``events``, ``fault_at``, ... ; jumps ``dF = F~ - F``). The GIL is released while it runs
+    and Ctrl-C stops it (``KeyboardInterrupt``). ``SimulationError`` (a ValueError) when it
+    cannot run or goes unstable; see docs/simulation.md.
 
     >>> series, summary = ftforce.simulate("examples/scenarios/simulate_case2.yaml")
     >>> summary["jump_at_fault"], summary["static_jump_at_fault"]

@@ -10,7 +10,7 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-__all__ = ["arm", "task_forces", "fault_map", "fault_ranking", "path_profile"]
+__all__ = ["arm", "task_forces", "fault_map", "fault_ranking", "path_profile", "timeline"]
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
 
@@ -280,37 +280,121 @@ def path_profile(df, ax=None, *, title: Optional[str] = None):
     return ax
 
 
-def timeline(df, ax=None, *, summary: Optional[dict] = None, title: Optional[str] = None):
-    """The task force over time from a simulation: each component of ``f_<c>`` solid, the
-    human's share ``h_<c>`` dashed, in the component's unit (N, or N m for moments).
+def timeline(df, axes=None, *, summary: Optional[dict] = None, title: Optional[str] = None, zoom=None):
+    """The task force over time from a simulation, force and moment apart (N and N m are
+    never on one axis): each component of ``f_<c>`` solid, the human's share ``h_<c>`` dashed,
+    the human's limits dotted in the component's colour.
 
     ``df`` is the series of ``ftforce.simulate`` (or ``pandas.read_csv`` of ``ftforce
-    simulate``'s CSV). With ``summary`` (the dict ``ftforce.simulate`` returns beside it), the
-    fault and its detection are marked. Returns ``ax``.
+    simulate``'s CSV). With ``summary`` (the dict ``ftforce.simulate`` returns beside it) the
+    fault and its detection are marked, the human's limits drawn, the events named, and a
+    second column zooms on the fault: ``zoom=(t0, t1)`` chooses its window (default from 20 ms
+    before the fault to 80 ms after the detection), ``zoom=False`` leaves it out.
+
+    Returns the axes as a 2-D numpy array: one row per unit present (force, then moment),
+    one column for the whole run and one for the zoom. ``axes`` may give them (the same
+    shape) to draw into; by default a new figure is made.
     """
     import matplotlib.pyplot as plt
 
-    components = [c[2:] for c in df.columns if c.startswith("f_")]
+    if not hasattr(df, "columns"):
+        raise ValueError("timeline: expected a simulation DataFrame (columns t, f_<component>, h_<component>)")
+    components = [c[2:] for c in df.columns if isinstance(c, str) and c.startswith("f_")]
     if "t" not in df.columns or not components:
         raise ValueError("timeline: expected a simulation DataFrame (columns t, f_<component>, h_<component>)")
     if len(df) == 0:
         raise ValueError("timeline: the DataFrame has no rows")
-    if ax is None:
-        ax = plt.figure(figsize=(7.2, 4.0)).add_subplot()
+    if summary is not None and not isinstance(summary, Mapping):
+        raise ValueError(f"timeline: summary must be the dict ftforce.simulate returns, got {type(summary).__name__}")
+    rows = [("force", "N", [c for c in components if not c.startswith("m")]),
+            ("moment", "N m", [c for c in components if c.startswith("m")])]
+    rows = [r for r in rows if r[2]]
+    at = float(summary["fault_at"]) if summary is not None and "fault_at" in summary else None
+    delay = float(summary.get("detection_delay", 0.0)) if summary is not None else 0.0
     t = df["t"].to_numpy(dtype=float)
-    for colour, c in zip(_COLOURS * 4, components):
-        unit = "N m" if c.startswith("m") else "N"
-        ax.plot(t, df[f"f_{c}"].to_numpy(dtype=float), "-", color=colour, label=f"F {c} [{unit}]")
-        if f"h_{c}" in df.columns:
-            ax.plot(t, df[f"h_{c}"].to_numpy(dtype=float), "--", color=colour, lw=1.0, label=f"human {c}")
-    if summary is not None and "fault_at" in summary:
-        at = float(summary["fault_at"])
-        ax.axvline(at, color="0.3", lw=0.8, ls=":")
-        ax.annotate("fault", (at, 1.0), xycoords=("data", "axes fraction"), fontsize=8, va="top", ha="right")
-        if "detection_delay" in summary:
-            ax.axvline(at + float(summary["detection_delay"]), color="0.6", lw=0.8, ls=":")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("task force")
-    ax.set_title(title if title is not None else "task force over time")
-    ax.legend(fontsize=7, ncol=2)
-    return ax
+    window = None
+    if zoom is not False and at is not None:
+        if zoom is None:
+            window = (max(t[0], at - 0.02), min(t[-1], at + delay + 0.08))
+        else:
+            try:
+                window = (float(zoom[0]), float(zoom[1]))
+            except (TypeError, ValueError, IndexError):
+                raise ValueError(f"timeline: zoom must be (t0, t1) in s, None or False, got {zoom!r}") from None
+            if not window[0] < window[1]:
+                raise ValueError(f"timeline: zoom must have t0 < t1, got {zoom!r}")
+    columns = 2 if window is not None else 1
+    made = axes is None
+    if axes is None:
+        fig, axes = plt.subplots(len(rows), columns, figsize=(4.2 * columns + 1.6, 3.0 * len(rows) + 0.6),
+                                 squeeze=False, gridspec_kw={"width_ratios": [2.2, 1.0][:columns]})
+        if title is not None:
+            fig.suptitle(title)
+    else:
+        given = np.asarray(axes, dtype=object)
+        want = (len(rows), columns)
+        if given.ndim < 2 and given.size == want[0] * want[1]:
+            given = given.reshape(want)
+        if given.shape != want:
+            raise ValueError(f"timeline: axes must have shape {want} for this series (rows: force, moment; "
+                             f"columns: the run, the zoom), got {given.shape}")
+        axes = given
+        if title is not None:
+            axes[0, 0].set_title(title)
+    names = list(summary.get("components", components)) if summary is not None else components
+    lows = summary.get("human_min") if summary is not None else None
+    highs = summary.get("human_max") if summary is not None else None
+    events = summary.get("events", []) if summary is not None else []
+    for r, (label, unit, comps) in enumerate(rows):
+        for col in range(columns):
+            ax = axes[r, col]
+            for colour, c in zip(_COLOURS * 4, comps):
+                ax.plot(t, df[f"f_{c}"].to_numpy(dtype=float), "-", color=colour, lw=1.4,
+                        label=f"F {c}" if col == 0 else None)
+                if f"h_{c}" in df.columns:
+                    ax.plot(t, df[f"h_{c}"].to_numpy(dtype=float), "--", color=colour, lw=1.0,
+                            label=f"human {c}" if col == 0 else None)
+            # The human's limits, dotted: in the component's colour, or grey where the
+            # components of the panel share a value (one line, not one over another).
+            limits = {}
+            for colour, c in zip(_COLOURS * 4, comps):
+                i = names.index(c) if c in names else None
+                for bounds in (lows, highs):
+                    if bounds is None or i is None or i >= len(bounds) or bounds[i] is None:
+                        continue
+                    value = float(bounds[i])
+                    if np.isfinite(value):
+                        limits.setdefault(value, []).append(colour)
+            for k, (value, colours) in enumerate(sorted(limits.items())):
+                ax.axhline(value, color=colours[0] if len(colours) == 1 else "0.35", lw=0.9, ls=":",
+                           label="human limits" if col == 0 and k == 0 else None)
+            if at is not None:
+                ax.axvline(at, color="0.3", lw=0.8, ls=":")
+                ax.axvline(at + delay, color="0.6", lw=0.8, ls=":")
+            ax.set_ylabel(f"{label} [{unit}]")
+            ax.grid(alpha=0.3)
+            if col == 1:
+                ax.set_xlim(*window)
+                inside = (t >= window[0]) & (t <= window[1])
+                if inside.any():
+                    values = [df[f"f_{c}"].to_numpy(dtype=float)[inside] for c in comps]
+                    values += [df[f"h_{c}"].to_numpy(dtype=float)[inside] for c in comps if f"h_{c}" in df.columns]
+                    lo, hi = float(np.min(values)), float(np.max(values))
+                    pad = 0.08 * (hi - lo) + 1e-9
+                    ax.set_ylim(lo - pad, hi + pad)
+                ax.set_title("zoom on the fault" if r == 0 else "", fontsize=9)
+        if at is not None:
+            axes[r, 0].annotate("fault", (at, 1.0), xycoords=("data", "axes fraction"), fontsize=8, va="top",
+                                ha="right")
+        axes[r, 0].legend(fontsize=7, ncol=2, loc="best")
+    # The events, named once each where they happen (docs/simulation.md, "Events").
+    for k, event in enumerate(events[:8]):
+        ax = axes[0, 0]
+        ax.axvline(float(event["time"]), color="tab:gray", lw=0.6, ls="-.")
+        ax.annotate(str(event["kind"]), (float(event["time"]), 0.02 + 0.07 * (k % 4)),
+                    xycoords=("data", "axes fraction"), fontsize=7, rotation=0, color="tab:gray")
+    for col in range(columns):
+        axes[-1, col].set_xlabel("t [s]")
+    if made:
+        axes[0, 0].figure.tight_layout()
+    return axes
