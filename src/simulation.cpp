@@ -6,6 +6,7 @@
 // and the pieces in src/sim/.
 #include "ftforce/simulation.hpp"
 
+#include "ftforce/analysis.hpp"
 #include "ftforce/fault_controller.hpp"
 #include "ftforce/kinematics.hpp"
 #include "ftforce/report.hpp"
@@ -472,17 +473,11 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
 
 Outcome simulate(const Scenario& scenario, const RunOptions& run) {
   if (!scenario.simulation) throw SimulationError(scenario.source + ": the scenario has no 'simulation:' section");
-  // The scenario's policy, as `ftforce solve` applies it: a force the arm cannot make is an
-  // error with `on_unreachable: error` (else the run's warnings name it).
-  if (scenario.unreachable_is_error) {
-    Solver probe(scenario.chain, scenario.task, scenario.options);
-    if (static_cast<int>(probe.set_state(scenario.state)) >= 0) {
-      const report::Report r = report::make_report(probe, scenario.state, scenario.chain.name());
-      if (r.force_unreachable) {
-        throw SimulationError(scenario.source + ": " + report::unreachable_force_problem(r) + " (on_unreachable: error)");
-      }
-    }
-  }
+  // The scenario's policies, by the library's own function (as `ftforce solve` and Python
+  // apply them): `on_unreachable: error` makes a force the arm cannot make a ScenarioError at
+  // manipulator.force, and so is a state whose numbers overflow. Its warnings are not taken:
+  // static_model gives the same ones for the run's fault (with its condition number).
+  (void)analysis::before_fault(scenario);
   return simulate(scenario.chain, scenario.task, scenario.state, scenario.options, *scenario.simulation, run);
 }
 

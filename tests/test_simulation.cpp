@@ -139,6 +139,19 @@ TEST(Simulation, CaseTwoJointThreeSettlesOnlyWithTheTieTolerance) {
   const sim::Outcome exact = sim::simulate(s);
   EXPECT_GT((exact.summary.final_jump - v(expected.final_jump)).norm(), 0.1 * scale)
       << text(exact.summary.final_jump) << " vs " << text(v(expected.final_jump));
+  // Issue 27 row 8: docs/simulation.md states the example file's numbers beside the test's.
+  // simulate_case2.yaml (fault at 0.5 s, time constant 0.1 s, 2 s) with joint 3 under optimal:
+  // it settles, ending within 1e-3 N of the static answer; without the tolerance over 10 N away.
+  Scenario example = ftforce::load_scenario_file(std::string(FTFORCE_SOURCE_DIR) + "/examples/scenarios/simulate_case2.yaml");
+  example.simulation->fault.joints = ftforce::FaultSet{2};
+  example.simulation->strategy = ftforce::Strategy::Optimal;
+  const ftforce::Result example_expected = static_result(example);
+  const sim::Outcome example_tied = sim::simulate(example);
+  EXPECT_LT((example_tied.summary.final_jump - v(example_expected.final_jump)).norm(), 1e-3);
+  EXPECT_TRUE(std::isfinite(example_tied.summary.settling_time));
+  example.options.tie_tolerance = 0.0;
+  const sim::Outcome example_exact = sim::simulate(example);
+  EXPECT_GT((example_exact.summary.final_jump - v(example_expected.final_jump)).norm(), 10.0);
 }
 }  // namespace
 

@@ -180,6 +180,12 @@ TEST(SimulationBadDay, OnUnreachableErrorStopsTheSimulationAsItStopsSolve) {
   const ScenarioFile file("sim_unreachable", error_yaml);
   ftforce::test::expect_cli_error({"simulate", file.path.string()}, {"cannot make this force", "on_unreachable: error"});
   ftforce::test::expect_cli_error({"solve", file.path.string()}, {"cannot make this force"});
+  // The same policy function of the library (analysis::before_fault): the same line, at the
+  // file's line of manipulator.force.
+  const ftforce::test::CliRun simulated = ftforce::test::run_cli({"simulate", file.path.string(), "--summary"});
+  const ftforce::test::CliRun solved = ftforce::test::run_cli({"solve", file.path.string()});
+  EXPECT_EQ(simulated.err, solved.err);
+  EXPECT_NE(simulated.err.find(":10: manipulator.force: "), std::string::npos) << simulated.err;
   // Without it: a warning, as solve gives.
   const sim::Outcome o = sim::simulate(scenario_of(two_r("[0, 0]", "[10, 0]", section)));
   EXPECT_TRUE(has_warning(o, "cannot make this force"));

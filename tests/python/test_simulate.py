@@ -144,3 +144,33 @@ def test_a_scenario_without_a_simulation_section_is_a_simulation_error():
     out = subprocess.run([str(CLI), "simulate", str(SCENARIOS / "paper_case2.yaml")], capture_output=True, text=True)
     assert "paper_case2.yaml" in str(error.value) and "'simulation:' section" in str(error.value)
     assert out.returncode == 2 and "simulation: missing section" in out.stderr
+
+
+def _anchors(markdown: str) -> set:
+    """The anchors a Markdown file defines: explicit <a id="..."> and GitHub's heading slugs
+    (lower case, punctuation but '-' and '_' dropped, spaces to '-')."""
+    import re
+
+    found = set(re.findall(r'<a id="([^"]+)"', markdown))
+    for heading in re.findall(r"^#+ (.*)$", markdown, flags=re.M):
+        slug = re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+        found.add(slug)
+    return found
+
+
+def test_the_simulation_docs_links_resolve():
+    # Issue 27 row 7: simulation.md linked python.md#simulate, an anchor that did not exist.
+    # Every relative link of simulation.md names a file of docs/ and, with '#', one of its anchors.
+    import re
+
+    from conftest import SOURCE_DIR
+
+    docs = SOURCE_DIR / "docs"
+    text = (docs / "simulation.md").read_text()
+    links = re.findall(r"\]\(([^)#:\s]*)(?:#([^)\s]+))?\)", text)
+    assert ("python.md", "simulate") in links
+    for target, anchor in links:
+        path = docs / target if target else docs / "simulation.md"
+        assert path.exists(), target
+        if anchor:
+            assert anchor in _anchors(path.read_text()), f"{target}#{anchor}"
