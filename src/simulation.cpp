@@ -335,6 +335,15 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
                            text(s.fault.at + s.human.reaction_time) +
                            " s, after the last step: their target stays the force before the fault");
   }
+  // A switch-on that outlasts the run: the summary's end is then a partial compensation.
+  const double last_t = static_cast<double>(steps - 1) * s.timestep;
+  const double detected_t = static_cast<double>(schedule(s).detect_step) * s.timestep;
+  if (s.controller.ramp > 0.0 && detected_t + s.controller.ramp > last_t + 0.5 * s.timestep) {
+    out.warnings.push_back("controller.ramp " + text(s.controller.ramp) + " s outlasts the run after the detection (" +
+                           text(last_t - detected_t) +
+                           " s): the compensation never reaches its full torque; make the duration longer or the "
+                           "ramp shorter");
+  }
   TaskVector weights = TaskVector::Ones(mt);
   if (task.weights.size() == static_cast<std::size_t>(mt)) {
     for (int i = 0; i < mt; ++i) weights[i] = task.weights[static_cast<std::size_t>(i)];

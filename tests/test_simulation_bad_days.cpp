@@ -110,6 +110,18 @@ TEST(SimulationBadDay, AFaultOrADetectionAfterTheLastStepIsAnError) {
   const sim::Outcome o = sim::simulate(scenario_of(
       case_two("  duration: 0.6\n  fault: {joints: [2], at: 0.5}\n  human: {reaction_time: 0.5}\n")));
   EXPECT_TRUE(has_warning(o, "after the last step")) << (o.warnings.empty() ? "" : o.warnings.front());
+  // So is a switch-on ramp longer than the run after the detection (100 s in a 1 s run: the
+  // summary's end would be a partial compensation), and the default 20 ms ramp is not.
+  const sim::Outcome slow = sim::simulate(scenario_of(
+      case_two("  duration: 1.0\n  fault: {joints: [2], at: 0.5}\n  controller: {ramp: 100}\n")));
+  EXPECT_TRUE(has_warning(slow, "controller.ramp 100 s outlasts the run after the detection"))
+      << (slow.warnings.empty() ? "" : slow.warnings.back());
+  const sim::Outcome quick = sim::simulate(scenario_of(case_two("  duration: 1.0\n  fault: {joints: [2], at: 0.5}\n")));
+  EXPECT_FALSE(has_warning(quick, "outlasts"));
+  // A ramp that ends at the last step reaches its full torque there: no warning either.
+  const sim::Outcome exact = sim::simulate(scenario_of(
+      case_two("  duration: 0.6\n  fault: {joints: [2], at: 0.5}\n  controller: {ramp: 0.089}\n")));
+  EXPECT_FALSE(has_warning(exact, "outlasts"));
 }
 
 TEST(SimulationBadDay, AnUnstableRunStopsWithExitTwoNamingTheTimeAndAHint) {
