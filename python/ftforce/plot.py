@@ -1131,9 +1131,16 @@ def timeline(df, axes=None, *, summary: Optional[dict] = None, title: Optional[s
             axes[r, 0].annotate("fault", (at, 1.0), xycoords=("data", "axes fraction"), fontsize=8, va="top",
                                 ha="right")
         axes[r, 0].legend(fontsize=7, ncol=2, loc="best")
-    # The events, named once each where they happen (docs/simulation.md, "Events").
+    # The events, named once each where they happen (docs/simulation.md, "Events"): in the
+    # panel of the component their detail names (the human's mx at a limit: the moment panel),
+    # else the first.
+    import re
+
     for k, event in enumerate(events[:8]):
-        ax = axes[0, 0]
+        detail = str(event.get("detail", ""))
+        row = next((r for r, (_, _, comps) in enumerate(rows)
+                    if any(re.search(rf"\b{re.escape(c)}\b", detail) for c in comps)), 0)
+        ax = axes[row, 0]
         ax.axvline(float(event["time"]), color="tab:gray", lw=0.6, ls="-.")
         ax.annotate(str(event["kind"]), (float(event["time"]), 0.02 + 0.07 * (k % 4)),
                     xycoords=("data", "axes fraction"), fontsize=7, rotation=0, color="tab:gray")

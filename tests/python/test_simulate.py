@@ -174,3 +174,25 @@ def test_the_simulation_docs_links_resolve():
         assert path.exists(), target
         if anchor:
             assert anchor in _anchors(path.read_text()), f"{target}#{anchor}"
+
+
+def test_timeline_names_an_event_in_the_panel_of_its_component():
+    # A moment component's event (the human's mx at a limit) is named in the moment panel, a
+    # force component's in the force panel, one of no component (a joint) in the first.
+    import pandas as pd
+
+    t = [0.0, 0.1, 0.2, 0.3]
+    df = pd.DataFrame({"t": t, "f_fx": [1.0, 1.0, 2.0, 2.0], "h_fx": [0.5] * 4,
+                       "f_mx": [0.1, 0.1, 0.3, 0.3], "h_mx": [0.0] * 4})
+    events = [{"time": 0.25, "kind": "human_at_limit", "detail": "the human's mx is at its lower limit -2 N m"},
+              {"time": 0.26, "kind": "human_at_limit", "detail": "the human's fx is at its upper limit 10 N"},
+              {"time": 0.27, "kind": "joint_at_limit", "detail": "joint 4 is at its position limit"}]
+    summary = {"components": ["fx", "mx"], "fault_at": 0.1, "detection_delay": 0.01, "events": events}
+    axes = ftforce.plot.timeline(df, summary=summary, zoom=False)
+    assert axes.shape == (2, 1)
+
+    def named(ax):
+        return sorted((round(a.xy[0], 3), a.get_text()) for a in ax.texts if a.get_text() != "fault")
+
+    assert named(axes[1, 0]) == [(0.25, "human_at_limit")]
+    assert named(axes[0, 0]) == [(0.26, "human_at_limit"), (0.27, "joint_at_limit")]
