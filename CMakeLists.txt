@@ -79,8 +79,11 @@ configure_file(cmake/version.hpp.in ${FTFORCE_GENERATED_INCLUDE_DIR}/ftforce/ver
 # Python. Engineers adding a file of the core add it here; both builds below take the list.
 set(FTFORCE_CORE_SOURCES
   src/chain.cpp
+  src/dh_table.cpp
   src/robots.cpp
   src/kinematics.cpp
+  src/ik.cpp
+  src/cartesian.cpp
   src/task_fault.cpp
   src/bvls.cpp
   src/solver.cpp
@@ -88,10 +91,19 @@ set(FTFORCE_CORE_SOURCES
   src/urdf.cpp
   src/bundled.cpp
   src/scenario.cpp
+  src/scenario_analysis.cpp
+  src/scenario_cartesian.cpp
+  src/scenario_robot.cpp
+  src/scenario_schema.cpp
+  src/scenario_simulation.cpp
+  src/scenario_state.cpp
+  src/yaml_reader.cpp
   src/report.cpp
   src/report_tables.cpp
   src/input.cpp
+  src/limits.cpp
   src/number.cpp
+  src/suggest.cpp
   src/analysis.cpp
   src/sweep.cpp
   src/version.cpp
@@ -194,6 +206,7 @@ add_executable(ftforce_cli
   apps/ftforce/cmd_faults.cpp
   apps/ftforce/cmd_sweep.cpp
   apps/ftforce/cmd_simulate.cpp
+  apps/ftforce/cmd_ik.cpp
 )
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce ftforce_sim CLI11::CLI11 nlohmann_json::nlohmann_json)

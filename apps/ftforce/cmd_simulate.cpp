@@ -95,6 +95,7 @@ void register_simulate(CLI::App& app, CommandRunner& run) {
       text = options->format == "json" ? sim::to_json(outcome) : sim::to_csv(outcome);
     }
     if (g_simulate_interrupted.load()) return interrupted("after the simulation, before its output", options->output);
+    for (const std::string& note : scenario.notes) std::cerr << "ftforce: note: " << one_line(note) << "\n";  // the q of a pose
     for (const std::string& warning : scenario.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     for (const std::string& warning : outcome.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     write_output(options->output, text);

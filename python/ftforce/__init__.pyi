@@ -6,7 +6,8 @@ from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 from ._core import (MAX_DOF as MAX_DOF, MAX_TASK as MAX_TASK, Chain as Chain, Result as Result,
                     Scenario as Scenario, ScenarioError as ScenarioError, SimulationError as SimulationError,
                     Solver as Solver, Status as Status, __version__ as __version__, dh as dh,
-                    robot as robot, robot_names as robot_names)
+                    robot as robot, robot_names as robot_names, Tool as Tool, IkSolver as IkSolver,
+                    IkStatus as IkStatus, IkResult as IkResult, ik as ik)
 
 PathLike = Union[str, os.PathLike]
 
@@ -23,4 +24,6 @@ def to_markdown(document: Mapping[str, Any]) -> str: ...
 def to_latex(document: Mapping[str, Any]) -> str: ...
 def sweep(scenario: Union[Scenario, PathLike], grid: Optional[Grid] = None, samples: Optional[int] = None,
           seed: Optional[int] = None, path: Optional[PathLike] = None, threads: Optional[int] = None,
-          per_fault: bool = False, strict: bool = False) -> Any: ...  # a pandas.DataFrame
+          per_fault: bool = False, strict: bool = False,
+          cartesian_grid: Optional[Union[str, Sequence[Tuple[str, float, float, int]]]] = None,
+          max_step: Optional[float] = None) -> Any: ...  # a pandas.DataFrame
