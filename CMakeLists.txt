@@ -107,6 +107,7 @@ set(FTFORCE_CORE_SOURCES
   src/analysis.cpp
   src/sweep.cpp
   src/version.cpp
+  src/sim/fault_controller.cpp
 )
 # Where a program finds the bundled robot files when neither FTFORCE_ROBOTS_DIR nor a folder
 # beside its binary has them (bundled.hpp): the Debian package's folder by default, so that
@@ -178,7 +179,8 @@ set(FTFORCE_SIM_SOURCES
   src/simulation_report.cpp
 )
 if(FTFORCE_WITH_MUJOCO)
-  list(APPEND FTFORCE_SIM_SOURCES src/simulation.cpp)
+  list(APPEND FTFORCE_SIM_SOURCES src/simulation.cpp src/sim/mjcf.cpp src/sim/hold_sensor.cpp src/sim/human.cpp
+       src/sim/summary.cpp src/sim/events.cpp)
 else()
   list(APPEND FTFORCE_SIM_SOURCES src/simulation_none.cpp)
 endif()

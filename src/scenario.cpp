@@ -113,7 +113,7 @@ Scenario read(const std::string& text, const std::string& source, const std::str
   sections::read_policies(r, root, s.chain, s);
   if (std::optional<Item> force = r.find(manipulator_item, "force")) s.manipulator_force_line = force->line;
   if (std::optional<Item> simulation = r.find(root, "simulation")) {
-    s.simulation = sections::read_simulation(r, *simulation, s.chain, s.task);
+    s.simulation = sections::read_simulation(r, *simulation, s.chain, s.task, units);
   }
   s.largest = r.largest();
   s.warnings.insert(s.warnings.begin(), warnings.begin(), warnings.end());

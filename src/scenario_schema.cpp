@@ -135,9 +135,11 @@ const std::vector<Key>& all_keys() {
    "centre of mass in m, in the link frame (DH frame i)"},
 
   // ---- simulation ----------------------------------------------------------------------------------
-  {"simulation", "duration", "number > 0", "no", "`2.0`", "simulated time, s (at most 1e7 steps)"},
+  {"simulation", "duration", "number > 0", "no", "`2.0`",
+   "simulated time, s (at most 1e7 steps, at least two; the fault and its detection must come before the last step)"},
   {"simulation", "timestep", "number in (0, 0.01]", "no", "`0.001`",
-   "physics step, s (and the control step unless `controller.rate` says otherwise)"},
+   "physics step, s (and the control step unless `controller.rate` says otherwise); the holds' modes are slowed to "
+   "what it resolves, and a run that goes unstable stops with an error naming the time ([simulation.md](simulation.md))"},
   {"simulation", "gravity", "`true` \\| `false`", "no", "`true`",
    "the arm's weight acts in the simulation (independent of the top-level `gravity`, which bounds the motor torque)"},
   {"simulation", "hold", "map", "no", "`{type: point}` for force tasks, `{type: weld}` when the task has moments",
@@ -149,12 +151,18 @@ const std::vector<Key>& all_keys() {
    "the strategy the controller's Solver runs every control step"},
   {"simulation", "human", "map", "no", "", "the human's response"},
   {"simulation", "controller", "map", "no", "", "the controller's settings"},
+  {"simulation", "motion_tolerance", "map", "no", "",
+   "the event `tool_moved` when the tool moves or turns more than this from its start"},
   {"simulation.hold", "type", "`point` \\| `weld` \\| `wall`", "yes, in `hold`", "",
    "`point`: a ball joint at the tool point, force only; `weld`: the tool frame fixed, force and moment; `wall`: "
    "contact with a plane through the tool point. A task with `mx`/`my`/`mz` needs `weld`"},
-  {"simulation.hold", "stiffness", "number > 0", "no", "`1.0e5`",
-   "MuJoCo's direct soft-constraint parameters, `solref = [-stiffness, -damping]`, 1/s^2"},
-  {"simulation.hold", "damping", "number >= 0", "no", "`1.0e3`", "as `stiffness`, 1/s"},
+  {"simulation.hold", "stiffness", "number > 0", "no", "`1.0e8`",
+   "N/m at the tool point (point, weld), or the wall's normal stiffness; mapped onto MuJoCo as "
+   "[simulation.md](simulation.md#the-hold-in-mujoco) says"},
+  {"simulation.hold", "rotational_stiffness", "number > 0", "no (`weld` only)", "`1.0e7`",
+   "N m/rad about the tool point"},
+  {"simulation.hold", "damping_ratio", "number >= 0", "no", "`1.0`",
+   "of the hold's mode as simulated (1: no ringing)"},
   {"simulation.hold", "normal", "3 numbers, not all 0", "yes for `wall`", "",
    "the wall's outward normal (towards the robot), base frame"},
   {"simulation.hold", "friction", "number >= 0", "no (`wall` only)", "`1.0`", "the wall's friction coefficient"},
@@ -165,17 +173,25 @@ const std::vector<Key>& all_keys() {
   {"simulation.fault", "kind", "`task_torque_loss` \\| `torque_loss` \\| `brake`", "no", "`task_torque_loss`",
    "the joint stops giving its task torque but holds its weight share (the paper's model); the motor gives nothing; "
    "the motor gives nothing and a brake holds the joint"},
-  {"simulation.fault", "brake", "map", "no (`brake` only)", "`{stiffness: 1.0e5, damping: 1.0e3}`",
-   "the brake's soft constraint, as `hold`"},
-  {"simulation.fault.brake", "stiffness", "number > 0", "no", "`1.0e5`", "1/s^2"},
-  {"simulation.fault.brake", "damping", "number >= 0", "no", "`1.0e3`", "1/s"},
+  {"simulation.fault", "brake", "map", "no (`brake` only)", "`{stiffness: 1.0e6, damping_ratio: 1.0}`",
+   "the brake's spring, mapped as `hold`"},
+  {"simulation.fault.brake", "stiffness", "number > 0", "no", "`1.0e6`", "N m/rad (N/m for a prismatic joint)"},
+  {"simulation.fault.brake", "damping_ratio", "number >= 0", "no", "`1.0`",
+   "of the brake's mode as simulated (1: no ringing)"},
   {"simulation.human", "reaction_time", "number >= 0", "no", "`0.2`", "s after the fault before the human responds"},
   {"simulation.human", "time_constant", "number >= 0", "no", "`0.1`",
-   "s, the first-order response toward the strategy's human force (within `human.limit`); 0: at once"},
+   "s, the first-order loop of the human's force toward their target (within `human.limit`); 0: at once"},
+  {"simulation.human", "stiffness", "number >= 0", "no", "`500`",
+   "the human's impedance on the force components, N/m"},
+  {"simulation.human", "damping", "number >= 0", "no", "`20`", "its damping, N s/m"},
+  {"simulation.human", "rotational_stiffness", "number >= 0", "no", "`5`",
+   "the human's impedance on the moment components, N m/rad"},
+  {"simulation.human", "rotational_damping", "number >= 0", "no", "`0.2`", "its damping, N m s/rad"},
   {"simulation.controller", "gravity_compensation", "`true` \\| `false`", "no", "`true`",
    "the motors add `G(q)` from the model's inertials"},
-  {"simulation.controller", "ramp", "number >= 0", "no", "`0.0`",
-   "s over which the compensating torque `U` is ramped in; 0: at once"},
+  {"simulation.controller", "ramp", "number >= 0", "no", "`0.02`",
+   "s over which the compensating torque `U` is ramped in; 0: a step (which excites the arm: "
+   "[simulation.md](simulation.md))"},
   {"simulation.controller", "rate", "number > 0", "no", "every timestep (1 kHz at the default)",
    "Hz at which the controller's Solver runs at the measured pose; its `U` and human target are held in between. "
    "`1 / rate` must be a whole number of timesteps. `G(q)` and the joint-level stabilising terms act every "
@@ -184,6 +200,10 @@ const std::vector<Key>& all_keys() {
    "null-space stabilisation of the task joints' self-motion"},
   {"simulation.controller", "null_stiffness", "number >= 0", "no", "`500`", "its stiffness, N m/rad"},
   {"simulation.controller", "null_damping", "number >= 0", "no", "`20`", "its damping, N m s/rad"},
+  {"simulation.motion_tolerance", "position", "number > 0", "no", "`0.01`",
+   "m the tool point may move from its start"},
+  {"simulation.motion_tolerance", "orientation", "number > 0", "no", "2 deg",
+   "the tool frame's turn from its start, in `angle_unit`"},
 };
   // clang-format on
   return keys;

@@ -85,7 +85,8 @@ void read_human(Reader& r, const Item& item, const ForceTask& task, Cooperation&
 /// The top-level policies: `prefer`, `tie_tolerance`, `gravity`, `on_unreachable`; their
 /// warnings (settings without effect) go to `scenario.warnings`.
 void read_policies(Reader& r, const Item& root, const Chain& chain, Scenario& scenario);
-/// `simulation:` (ftforce simulate).
-[[nodiscard]] sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, const ForceTask& task);
+/// `simulation:` (ftforce simulate); `motion_tolerance.orientation` is in the file's angle unit.
+[[nodiscard]] sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, const ForceTask& task,
+                                            const Units& units);
 
 }  // namespace ftforce::sections

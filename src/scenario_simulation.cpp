@@ -5,6 +5,8 @@
 #include "scenario_sections.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 namespace ftforce::sections {
 namespace {
@@ -17,22 +19,28 @@ double duration(Reader& r, const Item& item, bool allow_zero) {
   return value;
 }
 
-sim::Softness read_softness(Reader& r, const Item& map, sim::Softness out) {
-  if (std::optional<Item> k = r.find(map, "stiffness")) {
-    out.stiffness = r.number(*k);
-    if (out.stiffness <= 0.0) r.fail(*k, "must be > 0 (1/s^2), got " + echo_number(out.stiffness));
+double positive(Reader& r, const Item& item, const std::string& unit) {
+  const double value = r.number(item);
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    r.fail(item, "must be > 0" + (unit.empty() ? "" : " " + unit) + " and finite, got " + echo_number(value));
   }
-  if (std::optional<Item> b = r.find(map, "damping")) {
-    out.damping = r.number(*b);
-    if (out.damping < 0.0) r.fail(*b, "must be >= 0 (1/s), got " + echo_number(out.damping));
+  return value;
+}
+
+double non_negative(Reader& r, const Item& item, const std::string& unit) {
+  const double value = r.number(item);
+  if (!(value >= 0.0) || !std::isfinite(value)) {
+    r.fail(item, "must be >= 0" + (unit.empty() ? "" : " " + unit) + " and finite, got " + echo_number(value));
   }
-  return out;
+  return value;
 }
 
 }  // namespace
 
-sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, const ForceTask& task) {
-  r.expect_map(item, "a map (duration, timestep, gravity, hold, fault, detection_delay, strategy, human, controller)");
+sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, const ForceTask& task,
+                              const Units& units) {
+  r.expect_map(item, "a map (duration, timestep, gravity, hold, fault, detection_delay, strategy, human, controller, "
+                        "motion_tolerance)");
   check_schema_keys(r, item, "simulation");
   sim::Settings out;
   if (std::optional<Item> d = r.find(item, "duration")) out.duration = duration(r, *d, false);
@@ -47,13 +55,18 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
     out.gravity = r.boolean(*g);
   }
   if (std::optional<Item> hold = r.find(item, "hold")) {
-    r.expect_map(*hold, "a map such as {type: point, stiffness: 1.0e5, damping: 1.0e3}");
+    r.expect_map(*hold, "a map such as {type: point, stiffness: 1.0e8, damping_ratio: 1}");
     check_schema_keys(r, *hold, "simulation.hold");
     const std::string type =
         r.word(r.require(*hold, "type", "point, weld or wall"), "hold type", {"point", "weld", "wall"});
     out.hold.type = type == "point" ? sim::HoldType::Point : type == "weld" ? sim::HoldType::Weld : sim::HoldType::Wall;
     out.hold_given = true;
-    out.hold.softness = read_softness(r, *hold, out.hold.softness);
+    if (std::optional<Item> k = r.find(*hold, "stiffness")) out.hold.stiffness = positive(r, *k, "N/m");
+    if (std::optional<Item> k = r.find(*hold, "rotational_stiffness")) {
+      if (out.hold.type != sim::HoldType::Weld) r.fail(*k, "only a weld hold has a rotational stiffness");
+      out.hold.rotational_stiffness = positive(r, *k, "N m/rad");
+    }
+    if (std::optional<Item> z = r.find(*hold, "damping_ratio")) out.hold.damping_ratio = non_negative(r, *z, "");
     std::optional<Item> normal = r.find(*hold, "normal");
     std::optional<Item> friction = r.find(*hold, "friction");
     if (out.hold.type == sim::HoldType::Wall) {
@@ -112,9 +125,12 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
   }
   if (std::optional<Item> brake = r.find(fault, "brake")) {
     if (out.fault.kind != sim::FaultKind::Brake) r.fail(*brake, "only kind: brake has a brake");
-    r.expect_map(*brake, "a map such as {stiffness: 1.0e5, damping: 1.0e3}");
+    r.expect_map(*brake, "a map such as {stiffness: 1.0e6, damping_ratio: 1}");
     check_schema_keys(r, *brake, "simulation.fault.brake");
-    out.fault.brake = read_softness(r, *brake, out.fault.brake);
+    if (std::optional<Item> k = r.find(*brake, "stiffness")) out.fault.brake.stiffness = positive(r, *k, "N m/rad");
+    if (std::optional<Item> z = r.find(*brake, "damping_ratio")) {
+      out.fault.brake.damping_ratio = non_negative(r, *z, "");
+    }
   }
   if (std::optional<Item> delay = r.find(item, "detection_delay")) out.detection_delay = duration(r, *delay, true);
   if (std::optional<Item> strategy = r.find(item, "strategy")) {
@@ -122,12 +138,20 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
     out.strategy = *strategy_from_string(name.c_str());
   }
   if (std::optional<Item> human = r.find(item, "human")) {
-    r.expect_map(*human, "a map such as {reaction_time: 0.2, time_constant: 0.1}");
+    r.expect_map(*human, "a map such as {reaction_time: 0.2, time_constant: 0.1, stiffness: 500, damping: 20}");
     check_schema_keys(r, *human, "simulation.human");
     if (std::optional<Item> reaction = r.find(*human, "reaction_time")) {
       out.human.reaction_time = duration(r, *reaction, true);
     }
     if (std::optional<Item> tc = r.find(*human, "time_constant")) out.human.time_constant = duration(r, *tc, true);
+    if (std::optional<Item> k = r.find(*human, "stiffness")) out.human.stiffness = non_negative(r, *k, "N/m");
+    if (std::optional<Item> b = r.find(*human, "damping")) out.human.damping = non_negative(r, *b, "N s/m");
+    if (std::optional<Item> k = r.find(*human, "rotational_stiffness")) {
+      out.human.rotational_stiffness = non_negative(r, *k, "N m/rad");
+    }
+    if (std::optional<Item> b = r.find(*human, "rotational_damping")) {
+      out.human.rotational_damping = non_negative(r, *b, "N m s/rad");
+    }
   }
   if (std::optional<Item> controller = r.find(item, "controller")) {
     r.expect_map(*controller, "a map such as {gravity_compensation: true, ramp: 0.0}");
@@ -162,6 +186,14 @@ sim::Settings read_simulation(Reader& r, const Item& item, const Chain& chain, c
       if (out.controller.null_damping < 0.0) {
         r.fail(*b, "must be >= 0 N m s/rad, got " + echo_number(out.controller.null_damping));
       }
+    }
+  }
+  if (std::optional<Item> tolerance = r.find(item, "motion_tolerance")) {
+    r.expect_map(*tolerance, "a map such as {position: 0.01, orientation: 2} (m, and the file's angle unit)");
+    check_schema_keys(r, *tolerance, "simulation.motion_tolerance");
+    if (std::optional<Item> p = r.find(*tolerance, "position")) out.motion_tolerance.position = positive(r, *p, "m");
+    if (std::optional<Item> o = r.find(*tolerance, "orientation")) {
+      out.motion_tolerance.orientation = positive(r, *o, units.angle_name) * units.angle_factor;
     }
   }
   return out;
