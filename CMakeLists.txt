@@ -78,6 +78,7 @@ add_library(ftforce
   src/number.cpp
   src/analysis.cpp
   src/sweep.cpp
+  src/threads.cpp
   src/simulation_report.cpp
 )
 if(FTFORCE_WITH_MUJOCO)

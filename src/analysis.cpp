@@ -3,7 +3,10 @@
 // pose order through a bounded ring, so the output does not depend on the thread count.
 #include "ftforce/analysis.hpp"
 
+#include "ftforce/threads.hpp"
+
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <condition_variable>
 #include <limits>
@@ -216,15 +219,39 @@ std::size_t grid_size(const Chain& chain, const std::vector<GridAxis>& axes) {
   return total;
 }
 
+namespace {
+
+// `value` as a person would write it: rounded to 15 significant digits (14.999999999999998
+// -> 15, 0.09999999999999999 -> 0.1), unless that moves it by more than a millionth of the
+// grid's step (a grid over the 16th digit keeps its values distinct) or out of the doubles.
+double as_written(double value, double step) {
+  char text[40];
+  const auto [end, ec] = std::to_chars(text, text + sizeof text, value, std::chars_format::general, 15);
+  if (ec != std::errc()) return value;
+  double rounded = value;
+  const auto [ptr, read] = std::from_chars(text, end, rounded);
+  if (read != std::errc() || ptr != end || !std::isfinite(rounded)) return value;
+  return std::abs(rounded - value) <= 1e-6 * std::abs(step) ? rounded : value;
+}
+
+}  // namespace
+
 double grid_value(const std::vector<GridAxis>& axes, std::size_t a, std::size_t index) {
   // Row-major: the last axis varies fastest.
   std::size_t stride = 1;
   for (std::size_t b = axes.size(); b-- > a + 1;) stride *= static_cast<std::size_t>(axes[b].count);
   const GridAxis& axis = axes[a];
   const std::size_t k = (index / stride) % static_cast<std::size_t>(axis.count);
-  if (axis.count == 1) return axis.from;
+  if (axis.count == 1 || k == 0) return axis.from;
   if (k + 1 == static_cast<std::size_t>(axis.count)) return axis.to;  // the end exactly
-  return axis.from + (axis.to - axis.from) * static_cast<double>(k) / static_cast<double>(axis.count - 1);
+  const double t = static_cast<double>(k) / static_cast<double>(axis.count - 1);
+  const double span = axis.to - axis.from;
+  // TO - FROM overflows for ends of opposite signs near the largest double: weigh the ends instead.
+  const double value = std::isfinite(span) ? axis.from + span * t : axis.from * (1.0 - t) + axis.to * t;
+  const double step = std::isfinite(span) ? span / static_cast<double>(axis.count - 1)
+                                          : axis.to / static_cast<double>(axis.count - 1) -
+                                                axis.from / static_cast<double>(axis.count - 1);
+  return as_written(value, step);
 }
 
 std::uint64_t splitmix64(std::uint64_t z) noexcept {
@@ -304,8 +331,8 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
         "manipulator.torque: a sweep needs manipulator.force (the torques are J_task^T F at each pose)");
   }
   const std::size_t total = poses.count;
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, threads);
+  // The budget is checked before any Solver is made (a request of 10^6 threads is refused, not tried).
+  int threads = options.threads > 0 ? static_cast<int>(check_threads(options.threads, "threads")) : default_threads();
   if (static_cast<std::size_t>(threads) > std::max<std::size_t>(total, 1)) threads = static_cast<int>(std::max<std::size_t>(total, 1));
   const auto stopped = [&] { return options.stop != nullptr && options.stop->load(std::memory_order_relaxed); };
   // One Solver per thread (constructed here, so a bad task throws before any work).
@@ -386,30 +413,37 @@ std::size_t sweep(const Scenario& scenario, const std::vector<FaultSet>& faults,
     return true;
   };
 
-  std::vector<std::thread> workers;
-  workers.reserve(static_cast<std::size_t>(threads - 1));
-  for (int t = 1; t < threads; ++t) {
-    workers.emplace_back([&, t] {
-      Solver& solver = solvers[static_cast<std::size_t>(t)];
-      Cooperation state = scenario.state;
-      Result result;
-      JointVector q;
-      while (true) {
-        std::size_t begin = 0, end = 0;
-        {
-          std::unique_lock lock(mutex);
-          const auto can_go = [&] { return quit || next >= total || can_take(); };
-          if (!can_go()) {
-            ++workers_waiting;
-            slot_free.wait(lock, can_go);
-            --workers_waiting;
-          }
-          if (!take_run(begin, end)) return;
+  const auto quit_all = [&] {
+    {
+      std::lock_guard lock(mutex);
+      quit = true;
+    }
+    slot_free.notify_all();
+    slot_ready.notify_all();
+  };
+  // Workers 1..threads-1; the calling thread is worker 0 (below).
+  const auto worker = [&](int t) {
+    Solver& solver = solvers[static_cast<std::size_t>(t)];
+    Cooperation state = scenario.state;
+    Result result;
+    JointVector q;
+    while (true) {
+      std::size_t begin = 0, end = 0;
+      {
+        std::unique_lock lock(mutex);
+        const auto can_go = [&] { return quit || next >= total || can_take(); };
+        if (!can_go()) {
+          ++workers_waiting;
+          slot_free.wait(lock, can_go);
+          --workers_waiting;
         }
-        if (!solve_run(solver, state, result, q, begin, end)) return;
+        if (!take_run(begin, end)) return;
       }
-    });
-  }
+      if (!solve_run(solver, state, result, q, begin, end)) return;
+    }
+  };
+  std::vector<std::thread> workers;
+  start_workers(workers, threads - 1, worker, quit_all);
 
   std::exception_ptr error;
   try {

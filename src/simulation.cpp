@@ -8,6 +8,7 @@
 #include "ftforce/simulation.hpp"
 
 #include "ftforce/kinematics.hpp"
+#include "ftforce/report.hpp"
 
 #include <mujoco/mujoco.h>
 
@@ -264,7 +265,10 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
   Result paper_result;
   const Status paper_status = paper.solve(state, s.fault.joints, s.strategy, paper_result);
   if (static_cast<int>(paper_status) < 0) {
-    throw SimulationError(std::string("simulation: the static solve at the start fails: ") + ftforce::to_string(paper_status));
+    // Why, as `ftforce solve` says it (which component or joint is beyond its limit).
+    throw SimulationError("simulation: the static solve at the start fails: " +
+                          report::explain(paper, state, paper_status, paper.has_state() ? &s.fault.joints : nullptr,
+                                          s.strategy));
   }
   const TaskJointVector tau = paper.torque();       // task torques before the fault (task order)
   const TaskVector human0 = paper.human_force();

@@ -3,17 +3,20 @@
 // write the same bytes.
 #include "ftforce/sweep.hpp"
 
+#include "ftforce/input.hpp"
 #include "ftforce/number.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/solver.hpp"
 
+#include "text.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 #include <utility>
 
 namespace ftforce::sweep {
@@ -44,8 +47,8 @@ double parse_number(const std::string& raw, const std::string& where) {
   const std::string token = trim(raw);
   if (token.empty()) bad(where + " is empty");
   const NumberText read = read_number(token);
-  if (!read.ok) bad(where + " '" + token + "' " + read.problem);
-  if (!std::isfinite(read.value)) bad(where + " '" + token + "' is not a finite number");
+  if (!read.ok) bad(where + " " + detail::in_quotes(token) + " " + read.problem);
+  if (!std::isfinite(read.value)) bad(where + " " + detail::in_quotes(token) + " is not a finite number");
   return read.value;
 }
 
@@ -55,7 +58,8 @@ std::uint64_t parse_whole(const std::string& raw, const std::string& where, std:
   std::uint64_t value = 0;
   const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
   if (token.empty() || ec != std::errc() || ptr != token.data() + token.size() || value < lo || value > hi) {
-    bad(where + " '" + token + "' is not a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+    bad(where + " " + detail::in_quotes(token) + " is not a whole number in " + std::to_string(lo) + ".." +
+        std::to_string(hi));
   }
   return value;
 }
@@ -64,6 +68,32 @@ double unit_factor(const Scenario& s, int joint) {
   return s.angle_unit == AngleUnit::Degree && s.chain.joint(joint).type == JointType::Revolute
              ? std::numbers::pi / 180.0
              : 1.0;
+}
+
+// "q3". Built by append: GCC 12 warns (-Wrestrict, a false positive) on "q" + std::to_string(j).
+std::string q_name(int joint) {
+  std::string name = "q";
+  name += std::to_string(joint);
+  return name;
+}
+
+std::string unit_name(const Scenario& s, int joint) {
+  return s.chain.joint(joint).type == JointType::Revolute ? to_string(s.angle_unit) : "m";
+}
+
+// True when `value` (in the scenario's unit) lies outside joint `joint`'s limits.
+bool outside_limits(const Scenario& s, int joint, double value) {
+  const Joint& j = s.chain.joint(joint);
+  const double q = value * unit_factor(s, joint);
+  return q < j.q_min || q > j.q_max;
+}
+
+// "[-160, 160] deg": joint `joint`'s limits in the scenario's unit.
+std::string limits_text(const Scenario& s, int joint) {
+  const Joint& j = s.chain.joint(joint);
+  const double factor = unit_factor(s, joint);
+  return "[" + report::exact_number(j.q_min / factor) + ", " + report::exact_number(j.q_max / factor) + "] " +
+         unit_name(s, joint);
 }
 
 }  // namespace
@@ -81,7 +111,7 @@ std::vector<analysis::GridAxis> parse_grid(const std::string& text, const Chain&
   for (std::size_t e = 0; e < entries.size(); ++e) {
     const std::string where = "--grid entry " + std::to_string(e + 1);
     const std::vector<std::string> fields = split(trim(entries[e]), ':');
-    if (fields.size() != 4) bad(where + " '" + trim(entries[e]) + "' is not J:FROM:TO:COUNT");
+    if (fields.size() != 4) bad(where + " " + detail::in_quotes(trim(entries[e])) + " is not J:FROM:TO:COUNT");
     analysis::GridAxis axis;
     axis.joint = static_cast<int>(parse_whole(fields[0], where + " joint", 1, static_cast<std::uint64_t>(chain.dof()))) - 1;
     axis.from = parse_number(fields[1], where + " FROM");
@@ -99,25 +129,48 @@ std::vector<analysis::GridAxis> parse_grid(const std::string& text, const Chain&
 
 PathRows parse_path(std::istream& in, const std::string& name, int dof) {
   PathRows rows;
+  const std::string shown = detail::printable(detail::shortened(name));
   std::string line;
   int line_number = 0;
   bool header = false;
   std::size_t width = 0;
   while (std::getline(in, line)) {
     ++line_number;
-    const std::string where = "--path " + name + ":" + std::to_string(line_number);
+    // A UTF-8 byte order mark (what some spreadsheets write first) is not part of the header.
+    if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    const std::string where = "--path " + shown + ":" + std::to_string(line_number);
     if (trim(line).empty()) continue;
     const std::vector<std::string> cells = split(line, ',');
     if (!header) {
       std::vector<std::string> names;
       for (const std::string& c : cells) names.push_back(trim(c));
       rows.has_t = !names.empty() && names[0] == "t";
-      std::string expected = rows.has_t ? "t," : "";
-      for (int j = 1; j <= dof; ++j) expected += (j > 1 ? ",q" : "q") + std::to_string(j);
-      std::string got;
-      for (std::size_t i = 0; i < names.size(); ++i) got += (i ? "," : "") + names[i];
-      if (got != expected) {
-        bad(where + ": the header must be '" + expected + "' (optionally with a first column t), got '" + got + "'");
+      std::vector<std::string> expected;
+      if (rows.has_t) expected.emplace_back("t");
+      for (int j = 1; j <= dof; ++j) expected.push_back(q_name(j));
+      std::string expected_text;
+      for (std::size_t i = 0; i < expected.size(); ++i) expected_text += (i ? "," : "") + expected[i];
+      const std::string rule = "the header must be '" + expected_text + "' (optionally with a first column t)";
+      std::unordered_map<std::string, std::size_t> seen;  // a hash: a header of a million columns too
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        const auto [at, added] = seen.emplace(names[i], i);
+        if (!added) {
+          bad(where + ": column " + std::to_string(i + 1) + " " + detail::in_quotes(names[i]) + " repeats column " +
+              std::to_string(at->second + 1) + "; " + rule);
+        }
+      }
+      for (std::size_t i = 0; i < std::max(names.size(), expected.size()); ++i) {
+        if (i >= names.size()) {
+          bad(where + ": " + rule + ", got " + std::to_string(names.size()) + " columns (no '" + expected[i] + "')");
+        }
+        if (i >= expected.size()) {
+          bad(where + ": " + rule + ", got " + std::to_string(names.size()) + " columns (column " +
+              std::to_string(i + 1) + " is " + detail::in_quotes(names[i]) + ")");
+        }
+        if (names[i] != expected[i]) {
+          bad(where + ": " + rule + "; column " + std::to_string(i + 1) + " is " + detail::in_quotes(names[i]) +
+              ", expected '" + expected[i] + "'");
+        }
       }
       width = names.size();
       header = true;
@@ -128,7 +181,7 @@ PathRows parse_path(std::istream& in, const std::string& name, int dof) {
     }
     std::vector<double> q;
     for (std::size_t i = 0; i < cells.size(); ++i) {
-      const std::string column = rows.has_t && i == 0 ? "t" : "q" + std::to_string(i + (rows.has_t ? 0 : 1));
+      const std::string column = rows.has_t && i == 0 ? "t" : q_name(static_cast<int>(i) + (rows.has_t ? 0 : 1));
       const double v = parse_number(cells[i], where + ": " + column);
       if (rows.has_t && i == 0) {
         rows.t.push_back(v);
@@ -137,16 +190,22 @@ PathRows parse_path(std::istream& in, const std::string& name, int dof) {
       }
     }
     rows.q.push_back(std::move(q));
+    rows.lines.push_back(line_number);
   }
-  if (in.bad()) bad("--path '" + name + "': read error");
-  if (!header) bad("--path " + name + ": the file is empty (it needs a header q1,...,q" + std::to_string(dof) + ")");
-  if (rows.q.empty()) bad("--path " + name + ": no poses after the header");
+  if (in.bad()) bad("--path " + shown + ": read error");
+  if (!header) bad("--path " + shown + ": the file is empty (it needs a header q1,...,q" + std::to_string(dof) + ")");
+  if (rows.q.empty()) bad("--path " + shown + ": no poses after the header");
   return rows;
 }
 
 PathRows read_path(const std::string& file, int dof) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) bad("--path '" + file + "': cannot read the file");
+  std::string text;
+  try {
+    text = read_input_file(file);  // the one input cap (ftforce/input.hpp), FIFOs and devices too
+  } catch (const std::exception& e) {  // InputError, or a bad FTFORCE_MAX_INPUT_BYTES
+    bad("--path " + detail::in_quotes(file) + ": cannot read the file: " + e.what());
+  }
+  std::istringstream in(std::move(text));
   return parse_path(in, file, dof);
 }
 
@@ -184,6 +243,37 @@ Plan::Plan(const Scenario& scenario, const PoseSpec& spec, bool per_fault)
       path_ = read_path(spec.path, n);
     }
     count_ = path_.q.size();
+  }
+  if (kind_ == Kind::Grid) {
+    for (std::size_t a = 0; a < axes_.size(); ++a) {
+      const analysis::GridAxis& axis = axes_[a];
+      if (outside_limits(scenario, axis.joint, axis.from) || outside_limits(scenario, axis.joint, axis.to)) {
+        warnings_.push_back("--grid entry " + std::to_string(a + 1) + ": joint " + std::to_string(axis.joint + 1) +
+                            " from " + report::exact_number(axis.from) + " to " + report::exact_number(axis.to) + " " +
+                            unit_name(scenario, axis.joint) + " leaves its range " +
+                            limits_text(scenario, axis.joint) + "; those poses are solved as given");
+      }
+    }
+  } else if (kind_ == Kind::Path) {
+    std::size_t outside = 0;
+    std::string first;
+    for (std::size_t i = 0; i < path_.q.size(); ++i) {
+      for (int j = 0; j < n; ++j) {
+        const double value = path_.q[i][static_cast<std::size_t>(j)];
+        if (!outside_limits(scenario, j, value)) continue;
+        if (outside++ == 0) {
+          first = "line " + std::to_string(path_.lines[i]) + ": q" + std::to_string(j + 1) + " = " +
+                  report::exact_number(value) + " " + unit_name(scenario, j) + " outside " + limits_text(scenario, j);
+        }
+        break;
+      }
+    }
+    if (outside > 0) {
+      warnings_.push_back("--path " + detail::printable(detail::shortened(spec.path)) + ": " +
+                          std::to_string(outside) + " of " + std::to_string(path_.q.size()) +
+                          (path_.q.size() == 1 ? " pose leaves" : " poses leave") +
+                          " the joint limits (first: " + first + "); they are solved as given");
+    }
   }
   {
     // The Solver's own checks (std::invalid_argument naming the field) before any output.

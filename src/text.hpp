@@ -1,8 +1,9 @@
-// src/text.hpp — private to the library: how user-given names are quoted in error messages,
-// for the parsers (scenario.cpp, urdf.cpp). Every message is one line, whatever the file's
-// names contain.
+// src/text.hpp — private to the project (the library's parsers and the sweep's options, the
+// CLI): how user-given names and values are quoted in error messages. Every message is one
+// line, whatever the files and the command line contain.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdio>
 #include <string>
@@ -45,13 +46,26 @@ inline std::string shortened(const std::string& text) {
   return text.substr(0, cut) + "...";
 }
 
-/// 'text', escaped, cut to kEchoLimit bytes ("'abc...' (5242880 bytes)" when cut). Built by
-/// append: GCC 12 warns (-Wrestrict, a false positive) on "'" + printable(...).
+/// 'text', escaped, then cut to kEchoLimit characters as shown ("'abc...' (5242880 bytes)" when
+/// cut: the size is the text's own), never inside an escape or a UTF-8 character, so that a
+/// line of ESC bytes is as short on the terminal as a line of letters. Built by append: GCC 12
+/// warns (-Wrestrict, a false positive) on "'" + printable(...).
 inline std::string in_quotes(const std::string& text) {
+  // Each byte shows as at least one character: the first kEchoLimit + 1 bytes decide the cut.
+  std::string shown = printable(text.substr(0, kEchoLimit + 1));
+  const bool cut = shown.size() > kEchoLimit || text.size() > kEchoLimit + 1;
+  if (cut) {
+    std::size_t at = std::min(kEchoLimit, shown.size());
+    while (at > 0 && (static_cast<unsigned char>(shown[at]) & 0xC0) == 0x80) --at;
+    const std::size_t escape = shown.rfind('\\', at == 0 ? 0 : at - 1);
+    if (escape != std::string::npos && at - escape < 4) at = escape;  // "\x1b" stays whole
+    shown.resize(at);
+    shown += "...";
+  }
   std::string out = "'";
-  out += printable(shortened(text));
+  out += shown;
   out += '\'';
-  if (text.size() > kEchoLimit) {
+  if (cut) {
     out += " (";
     out += std::to_string(text.size());
     out += " bytes)";

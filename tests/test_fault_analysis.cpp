@@ -614,7 +614,7 @@ TEST(SweepCli, OutputIsByteIdenticalForEveryThreadCount) {
   const fs::path scenario = write(dir, "case.yaml", kCase2 + "faults: {up_to: 2}\n");
   for (const std::vector<std::string>& extra :
        {std::vector<std::string>{"--samples", "300", "--seed", "11"},
-        std::vector<std::string>{"--grid", "2:0:120:9,3:-60:60:7", "--format", "json"},
+        std::vector<std::string>{"--grid", "2:0:120:9,3:-60:40:6", "--format", "json"},  // within the limits: no warning
         std::vector<std::string>{"--samples", "50", "--per-fault"}}) {
     std::string first;
     for (const char* threads : {"1", "2", "3"}) {

@@ -59,8 +59,12 @@ struct GridAxis {
 /// The number of poses of a grid (product of the counts); throws std::invalid_argument on
 /// an empty grid, a count < 1, a joint twice or out of range, or more than 2^40 poses.
 [[nodiscard]] std::size_t grid_size(const Chain& chain, const std::vector<GridAxis>& axes);
-/// The value of axis `a` of grid pose `index` (row-major, the last axis fastest):
-/// from + (to - from) * k / (count - 1).
+/// The value of axis `a` of grid pose `index` (row-major, the last axis fastest), in the
+/// unit the grid was written in: `from` and `to` exactly at the ends, between them
+/// from + (to - from) * k / (count - 1) (the ends weighted where to - from overflows) rounded
+/// to 15 significant digits, as a person writes it (0:30:3 gives 15, not 14.999999999999998;
+/// 0:0.3:4 gives 0.1, 0.2), unless that moves the value by more than a millionth of the step.
+/// The sweep solves the pose at this value, so a row reruns from its own text.
 [[nodiscard]] double grid_value(const std::vector<GridAxis>& axes, std::size_t a, std::size_t index);
 
 /// The sampler's random numbers: splitmix64 (Steele, Lea, Flood 2014) on the counter
@@ -107,7 +111,9 @@ struct PoseOutcome {
                                              const std::vector<Strategy>& strategies);
 
 struct SweepOptions {
-  /// Worker threads, each with its own Solver; <= 0: std::thread::hardware_concurrency().
+  /// Worker threads, each with its own Solver; <= 0: the machine's cores (default_threads()).
+  /// More than max_threads() (ftforce/threads.hpp) is std::invalid_argument; a thread the
+  /// system will not start is ThreadStartError, after the started ones are joined.
   int threads = 0;
   /// Called on the calling thread after poses are handed to `sink`: (done, total).
   std::function<void(std::size_t done, std::size_t total)> progress;

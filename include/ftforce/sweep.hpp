@@ -44,10 +44,15 @@ struct PathRows {
   bool has_t = false;
   std::vector<double> t;
   std::vector<std::vector<double>> q;
+  std::vector<int> lines;  ///< the file's line of each pose (1-based), for messages
 };
-/// Reads a path CSV from `in`; `name` names it in messages ("--path NAME:LINE: ...").
+/// Reads a path CSV from `in`; `name` names it in messages ("--path NAME:LINE: ...", cut at
+/// 80 characters, control characters escaped, as every cell it echoes). A UTF-8 byte order
+/// mark before the header is skipped.
 [[nodiscard]] PathRows parse_path(std::istream& in, const std::string& name, int dof);
-/// Reads the path CSV file `file` (std::invalid_argument when it cannot be read).
+/// Reads the path CSV file `file` through read_input_file (ftforce/input.hpp: the input cap
+/// of every file ftforce reads; a FIFO or a device too); std::invalid_argument when it
+/// cannot be read or is larger than the cap.
 [[nodiscard]] PathRows read_path(const std::string& file, int dof);
 
 enum class Format { Csv, Json };
@@ -71,6 +76,9 @@ class Plan {
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
   /// True for the text columns (status, *_status, *_locked, locked); the others are numbers.
   [[nodiscard]] bool text_column(std::size_t c) const { return text_[c] != 0; }
+  /// Poses outside the joint limits, one line per grid entry or one for the whole path
+  /// (they are solved as given, as `ftforce solve` does with a q outside its range).
+  [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
   /// Pose `index`: `q` in library units (rad, m), `q_out` in the scenario's units.
   void fill(std::size_t index, JointVector& q, JointVector& q_out) const;
@@ -93,6 +101,7 @@ class Plan {
   std::vector<double> factor_;  // file units -> library units, per joint
   std::vector<std::string> columns_;
   std::vector<char> text_;
+  std::vector<std::string> warnings_;
 };
 
 /// The rows of a Plan as text: CSV (a header line, then one line per row) or JSON
