@@ -114,10 +114,13 @@ add_executable(ftforce_cli
   apps/ftforce/cmd_faults.cpp
   apps/ftforce/cmd_sweep.cpp
   apps/ftforce/cmd_simulate.cpp
+  apps/ftforce/signals.cpp
 )
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(ftforce_cli PRIVATE ${FTFORCE_WARNINGS})
+# src/text.hpp: the library's quoting of echoed values (cut at 80 characters, escaped).
+target_include_directories(ftforce_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # `ftforce --version` prints the project version above.
 target_compile_definitions(ftforce_cli PRIVATE FTFORCE_VERSION="${PROJECT_VERSION}")
 

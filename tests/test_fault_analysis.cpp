@@ -761,7 +761,7 @@ TEST(SweepCli, CtrlCExits130AndLeavesNoOutputFile) {
     EXPECT_NE(entry.path().filename().string().rfind(".out.csv", 0), 0u) << entry.path();
   }
   const std::string message = test::read_file(err);
-  EXPECT_NE(message.find("interrupted after "), std::string::npos) << message;
+  EXPECT_NE(message.find("interrupted (SIGINT) after "), std::string::npos) << message;
   EXPECT_NE(message.find(" of 100000000 poses"), std::string::npos) << message;
   fs::remove_all(dir);
 }

@@ -5,6 +5,10 @@
 #include "ftforce/urdf.hpp"
 
 #include "ftforce/robots.hpp"
+#include "ftforce/threads.hpp"
+
+#include "signals.hpp"
+#include "text.hpp"  // src/: the library's quoting of echoed values
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -17,6 +21,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <system_error>
@@ -71,16 +76,9 @@ Chain resolve_robot(const RobotSource& source) {
 
 // --- joint values ----------------------------------------------------------------------------------
 
-namespace {
-// A value the user gave, quoted and cut to 80 characters (a 5 MB argument is not echoed).
-std::string echo(const std::string& text) {
-  constexpr std::size_t kLimit = 80;
-  if (text.size() <= kLimit) return "'" + text + "'";
-  std::size_t cut = kLimit;
-  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
-  return "'" + text.substr(0, cut) + "...' (" + std::to_string(text.size()) + " characters)";
-}
+std::string echo(const std::string& text) { return detail::in_quotes(text); }
 
+namespace {
 std::string trim(const std::string& text) {
   const auto first = text.find_first_not_of(" \t");
   if (first == std::string::npos) return {};
@@ -125,35 +123,72 @@ Eigen::VectorXd parse_joint_values(const std::string& text, const Chain& chain, 
 
 // --- formats and frames ------------------------------------------------------------------------------
 
+CLI::Validator one_of(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return CLI::Validator(
+      [names, list](std::string& value) {
+        for (const std::string& n : names) {
+          if (value == n) return std::string();
+        }
+        return echo(value) + " is not one of: " + list;
+      },
+      "");
+}
+
+long long parse_whole_number(const std::string& text, const std::string& option, long long lo, long long hi) {
+  long long value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || value < lo || value > hi) {
+    const std::string range = hi == std::numeric_limits<long long>::max()
+                                  ? ">= " + std::to_string(lo)
+                                  : "in " + std::to_string(lo) + ".." + std::to_string(hi);
+    throw UsageError(option + " " + echo(text) + " is not a whole number " + range);
+  }
+  return value;
+}
+
+int parse_threads(const std::string& text) {
+  const long long threads = parse_whole_number(text, "--threads", 1, std::numeric_limits<long long>::max());
+  try {
+    return static_cast<int>(check_threads(threads, "--threads"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
 void add_format_option(CLI::App& sub, std::string& format) {
   sub.add_option("--format", format, "Output format")
-      ->check(CLI::IsMember({"table", "json"}))
+      ->check(one_of({"table", "json"}))
+      ->type_name("table|json")
       ->capture_default_str();
 }
 
 Format parse_format(const std::string& text) {
   if (text == "table") return Format::Table;
   if (text == "json") return Format::Json;
-  throw UsageError("--format '" + text + "' is not one of: table, json");
+  throw UsageError("--format " + echo(text) + " is not one of: table, json");
 }
 
 void add_frame_option(CLI::App& sub, std::string& frame) {
   sub.add_option("--frame", frame, "Frame of the Jacobian: base (world) or tool (end effector)")
-      ->check(CLI::IsMember({"base", "tool"}))
+      ->check(one_of({"base", "tool"}))
+      ->type_name("base|tool")
       ->capture_default_str();
 }
 
 Frame parse_frame(const std::string& text) {
   if (text == "base") return Frame::Base;
   if (text == "tool") return Frame::Tool;
-  throw UsageError("--frame '" + text + "' is not one of: base, tool");
+  throw UsageError("--frame " + echo(text) + " is not one of: base, tool");
 }
 
 void add_format_option(CLI::App& sub, std::string& format, const std::vector<std::string>& formats) {
   std::string names;
   for (const std::string& f : formats) names += (names.empty() ? "" : "|") + f;
   sub.add_option("--format", format, "Output format")
-      ->check(CLI::IsMember(formats))
+      ->check(one_of(formats))
       ->type_name(names)
       ->capture_default_str();
 }
@@ -177,18 +212,20 @@ void add_output_option(CLI::App& sub, std::string& path) {
 
 namespace {
 [[noreturn]] void fail_write(const std::string& path, const std::string& what, int error) {
-  throw std::runtime_error("cannot write '" + path + "': " + what + ": " + std::strerror(error));
+  throw std::runtime_error("cannot write " + echo(path) + ": " + what + ": " + std::strerror(error));
 }
 }  // namespace
 
 namespace {
-// Writes all of `text` to `fd`; false with errno set on the first failure.
+// Writes all of `text` to `fd`; false with errno set on the first failure. A write that a
+// signal interrupted in a cooperative phase (a FIFO whose reader stopped reading) ends it.
 bool write_all(int fd, const std::string& text) {
   const char* data = text.data();
   std::size_t left = text.size();
   while (left > 0) {
     const ssize_t written = ::write(fd, data, left);
     if (written < 0) {
+      if (errno == EINTR && signals::received() != 0) throw signals::Interrupted(signals::received());
       if (errno == EINTR) continue;
       return false;
     }
@@ -224,8 +261,16 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
     throw std::runtime_error("cannot write '" + path_ + "': it is a directory, not a file name");
   }
   if (exists && !S_ISREG(info.st_mode)) {
-    fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY | (S_ISFIFO(info.st_mode) ? O_NONBLOCK : 0));
+    if (fd_ < 0 && errno == ENXIO && S_ISFIFO(info.st_mode)) {
+      // A FIFO nobody reads yet: opening it waits for a reader, so say what we wait for
+      // (Ctrl-C still ends the wait: the signal handler exits).
+      std::cerr << "ftforce: waiting for a reader of the FIFO " << echo(path_) << std::endl;
+      fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+    }
     if (fd_ < 0) fail_write(path_, "cannot open", errno);
+    const int flags = ::fcntl(fd_, F_GETFL);
+    if (flags >= 0 && (flags & O_NONBLOCK) != 0) (void)::fcntl(fd_, F_SETFL, flags & ~O_NONBLOCK);
     return;
   }
   target_ = final_target(path_).string();
@@ -240,7 +285,12 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
     temporary_ = (folder / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
                             std::to_string(attempt)))
                      .string();
-    fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    {
+      // Created and registered with the signals blocked: a signal handler removes it.
+      const signals::Blocked blocked;
+      fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      if (fd_ >= 0) signals::set_temporary(temporary_);
+    }
     if (fd_ < 0 && (errno != EEXIST || attempt >= 100)) {
       const int error = errno;
       temporary_.clear();
@@ -277,6 +327,7 @@ void OutputFile::commit() {
     std::cout << std::flush;
     if (!std::cout) throw std::runtime_error("cannot write to standard output");
     committed_ = true;
+    signals::finished();
     return;
   }
   if (temporary_.empty()) {  // a device, a FIFO or a socket: its close reports late errors
@@ -284,24 +335,33 @@ void OutputFile::commit() {
     fd_ = -1;
     committed_ = true;
     if (::close(fd) != 0) fail_write(path_, "close failed", errno);
+    signals::finished();
     return;
   }
   if (::fsync(fd_) != 0) give_up("flush failed", errno);
   const int fd = fd_;
   fd_ = -1;
   if (::close(fd) != 0) give_up("flush failed", errno);
+  // The commit point: a signal that came before the rename ends the program without the
+  // file; one that comes after it is too late to stop anything (signals::finished).
+  const signals::Blocked blocked;
+  signals::end_now_if_pending();
   if (::rename(temporary_.c_str(), target_.c_str()) != 0) give_up("rename failed", errno);
+  signals::clear_temporary();
   temporary_.clear();
   committed_ = true;
+  signals::finished();
 }
 
 void OutputFile::abandon() noexcept {
+  const signals::Blocked blocked;
   if (fd_ >= 0) {
     ::close(fd_);
     fd_ = -1;
   }
   if (!temporary_.empty()) {
     ::unlink(temporary_.c_str());
+    signals::clear_temporary();
     temporary_.clear();
   }
 }
@@ -326,7 +386,9 @@ std::string one_line(const std::string& message) {
   line.reserve(message.size());
   for (const char c : message) line += (c == '\n' || c == '\r') ? ' ' : c;
   while (!line.empty() && line.back() == ' ') line.pop_back();
-  return line;
+  // Whatever reached the message raw (a library's text, an echo that forgot to quote) reaches
+  // the terminal escaped: an ESC or BEL from a file is never written to it.
+  return detail::printable(line);
 }
 
 }  // namespace ftforce::cli

@@ -85,9 +85,28 @@ void add_robot_options(CLI::App& sub, RobotSource& source);
 [[nodiscard]] Eigen::VectorXd parse_joint_values(const std::string& text, const Chain& chain, bool degrees,
                                                  const std::string& option = "--q");
 
+// --- option values -------------------------------------------------------------------------------------
+// Every option value is read by ftforce itself, never by CLI11's typed conversions or range
+// checks, whose messages echo the value raw and whole ("Value 0 not in range 0.000000 to
+// 1797...(309 digits)"): a bad value is one line naming the option, the value cut at 80
+// characters with control characters escaped.
+/// A value the user gave, quoted, cut at 80 characters, control characters escaped
+/// (src/text.hpp's in_quotes).
+[[nodiscard]] std::string echo(const std::string& text);
+/// A validator for an option whose value is one of `names` ("--format: 'xml' is not one of:
+/// table, json").
+[[nodiscard]] CLI::Validator one_of(const std::vector<std::string>& names);
+/// The whole number `text` in [lo, hi], else UsageError "<option> '<text>' is not a whole
+/// number in lo..hi" (">= lo" when hi is the largest long long).
+[[nodiscard]] long long parse_whole_number(const std::string& text, const std::string& option, long long lo,
+                                           long long hi);
+/// `--threads T`: a whole number within the thread budget (ftforce/threads.hpp), else
+/// UsageError ("--threads 500 is more than the thread budget of 8 (4 per core, 2 cores)").
+[[nodiscard]] int parse_threads(const std::string& text);
+
 // --- output formats and frames ------------------------------------------------------------------------
 enum class Format { Table, Json };
-/// Adds `--format table|json` (default table) to `sub`; CLI11 rejects other values.
+/// Adds `--format table|json` (default table) to `sub`; other values are refused (one_of).
 void add_format_option(CLI::App& sub, std::string& format);
 /// "table" / "json" -> Format; UsageError otherwise.
 [[nodiscard]] Format parse_format(const std::string& text);

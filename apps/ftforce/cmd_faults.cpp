@@ -11,7 +11,10 @@
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 
+#include <algorithm>
+#include <climits>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -20,7 +23,7 @@ namespace {
 
 struct FaultsOptions {
   std::string scenario;
-  int up_to = 0;
+  std::string up_to;  // read by parse_whole_number, not CLI11
   std::string format = "table";
   std::string output;
   bool strict = false;
@@ -41,10 +44,15 @@ void register_faults(CLI::App& app, CommandRunner& run) {
   sub->add_flag("--strict", options->strict,
                 "A manipulator.force the arm cannot make at this pose is an error (as on_unreachable: error)");
   run.add(sub, [options, sub] {
+    const bool up_to = sub->count("--up-to") > 0;
+    // A whole number here; its range (the task's joints) is the library's check below.
+    const long long value =
+        up_to ? parse_whole_number(options->up_to, "--up-to", 1, std::numeric_limits<long long>::max()) : 0;
+    const int k = static_cast<int>(std::min<long long>(value, INT_MAX));
     Scenario scenario = load_scenario_file(options->scenario);
-    if (sub->count("--up-to") > 0) {
+    if (up_to) {
       try {
-        scenario.faults = analysis::fault_sets_up_to(scenario.task.joints, options->up_to);
+        scenario.faults = analysis::fault_sets_up_to(scenario.task.joints, k);
       } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--up-to: ") + e.what());
       }

@@ -125,7 +125,8 @@ void register_paper(CLI::App& app, CommandRunner& run) {
   CLI::App* sub = app.add_subcommand("paper", "Reproduce the paper's Tables 3, 4, 7 and 8, with the optimum beside them");
   add_format_option(*sub, options->format);
   sub->add_option("--prefer", options->prefer, "Tie-break of the optimal column: robot | human")
-      ->check(CLI::IsMember({"robot", "human"}));
+      ->check(one_of({"robot", "human"}))
+      ->type_name("robot|human");
   add_output_option(*sub, options->output);
   run.add(sub, [options] {
     const Prefer prefer = options->prefer == "human" ? Prefer::Human : Prefer::Robot;

@@ -5,22 +5,24 @@
 // A thin layer over ftforce/sweep.hpp (what the options mean, the columns, the rows' text;
 // shared with the Python package) and analysis::sweep (the solving): it writes the rows as
 // they come (in pose order, whatever T), shows a progress bar on stderr when stderr is a
-// terminal or with --progress, and stops on Ctrl-C within a pose per thread: exit 130, no
-// --output file, the number of poses done on stderr. A pose without an answer is a row with
-// its status (exit 0). Bad input: one line on stderr, nothing on stdout, no file, exit 2
-// (main's contract).
+// terminal or with --progress, and stops on Ctrl-C (SIGINT; SIGTERM and SIGHUP alike) within
+// a pose per thread: exit 128 + the signal (130), no --output file, the number of poses done
+// on stderr (signals.hpp; a signal before the loop ends the program at once, the same way).
+// A pose without an answer is a row with its status (exit 0: the rows say it). Bad input: one
+// line on stderr, nothing on stdout, no file, exit 2 (main's contract).
 #include "cli_analysis.hpp"
 #include "cli_common.hpp"
+
+#include "signals.hpp"
 
 #include "ftforce/analysis.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/sweep.hpp"
+#include "ftforce/threads.hpp"
 
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -38,32 +40,8 @@ struct SweepCliOptions {
   bool per_fault = false;
   std::string format = "csv";
   std::string output;
-  int threads = 0;
+  std::string threads;  // read by parse_threads: the budget's message, not CLI11's
   bool progress = false;
-};
-
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void on_sigint(int) { g_interrupted.store(true, std::memory_order_relaxed); }
-
-// SIGINT sets g_interrupted while this lives; the previous handler comes back after.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    g_interrupted.store(false);
-    struct sigaction action {};
-    action.sa_handler = on_sigint;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = 0;
-    sigaction(SIGINT, &action, &previous_);
-  }
-  ~InterruptGuard() { sigaction(SIGINT, &previous_, nullptr); }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  struct sigaction previous_ {};
 };
 
 // ---- progress --------------------------------------------------------------------------------------
@@ -107,11 +85,12 @@ int run_sweep(const SweepCliOptions& o) {
   spec.seed = o.seed;
   spec.path = o.path;
   sweep::check_spec(spec);  // before the scenario is read
+  const int threads = o.threads.empty() ? 0 : parse_threads(o.threads);
   const Scenario scenario = load_scenario_file(o.scenario);
   const sweep::Plan plan(scenario, spec, o.per_fault);
-  if (o.threads < 0) throw UsageError("--threads must be >= 1");
 
   for (const std::string& warning : scenario.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
+  for (const std::string& warning : plan.warnings()) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
   OutputFile output(o.output);
   sweep::RowWriter writer(plan, o.format == "json" ? sweep::Format::Json : sweep::Format::Csv);
   output.write(writer.begin());
@@ -123,18 +102,24 @@ int run_sweep(const SweepCliOptions& o) {
   };
 
   Progress progress(o.progress || ::isatty(STDERR_FILENO) == 1);
-  InterruptGuard guard;
   analysis::SweepOptions options;
-  options.threads = o.threads;
-  options.stop = &g_interrupted;
+  options.threads = threads;
+  options.stop = &signals::stop_flag();
   options.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
-  const std::size_t done = plan.run(0, plan.size(), sink, options);
+  std::size_t done = 0;
+  {
+    // The loop stops within a pose per thread on INT, TERM or HUP, and says how far it got.
+    const signals::Cooperative cooperative;
+    done = plan.run(0, plan.size(), sink, options);
+  }
   progress.finish();
-  if (g_interrupted.load() && done < plan.size()) {
+  if (const int signal = signals::received(); signal != 0) {
     output.abandon();
-    std::cerr << "ftforce: interrupted after " << done << " of " << plan.size() << " poses"
-              << (o.output.empty() ? " (the output above is incomplete)" : "; no output file written") << "\n";
-    return kExitInterrupt;
+    std::cerr << "ftforce: " << signals::describe(signal) << " after " << done << " of " << plan.size() << " poses"
+              << (o.output.empty() || o.output == "-" ? " (the output above is incomplete)"
+                                                      : "; no output file written")
+              << "\n";
+    return signals::exit_status(signal);
   }
   output.write(writer.end());
   output.commit();
@@ -157,8 +142,9 @@ void register_sweep(CLI::App& app, CommandRunner& run) {
   sub->add_flag("--per-fault", options->per_fault, "One row per (pose, fault set)");
   add_format_option(*sub, options->format, {"csv", "json"});
   add_output_option(*sub, options->output);
-  sub->add_option("--threads", options->threads, "Worker threads (default: the machine's cores)")
-      ->check(CLI::PositiveNumber)
+  sub->add_option("--threads", options->threads,
+                  "Worker threads (default: the machine's cores; at most " + std::to_string(kThreadsPerCore) +
+                      " per core)")
       ->type_name("T");
   sub->add_flag("--progress", options->progress, "Show the progress bar even when stderr is not a terminal");
   run.add(sub, [options] { return run_sweep(*options); });
