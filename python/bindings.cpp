@@ -5,11 +5,15 @@
 // Joints are 0-based here as in the C++ API; solve_scenario's JSON is 1-based, as the CLI's.
 #include "ftforce/ftforce.hpp"
 #include "ftforce/analysis.hpp"
+#include "ftforce/input.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/simulation.hpp"
 #include "ftforce/sweep.hpp"
+#include "ftforce/threads.hpp"
 #include "ftforce/urdf.hpp"
+
+#include "state.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -19,8 +23,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -187,6 +193,19 @@ FaultSet fault_set(const std::vector<int>& joints) {
   return set;
 }
 
+// The locked joints of a solve: a 0-based joint or a non-empty sequence of distinct ones, as
+// the CLI and the scenario files take them (a joint the chain does not have stays a status).
+FaultSet fault_arg(py::handle faults) {
+  const std::vector<int> joints = joint_list(faults, "faults");
+  if (joints.empty()) value_error("faults: the fault set is empty: name at least one locked joint (0-based)");
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    for (std::size_t k = 0; k < i; ++k) {
+      if (joints[k] == joints[i]) value_error("faults: joint " + std::to_string(joints[i]) + " is named twice");
+    }
+  }
+  return fault_set(joints);
+}
+
 std::vector<std::string> component_names(const ForceTask& task) {
   std::vector<std::string> out;
   for (Component c : task.components) out.emplace_back(to_string(c));
@@ -281,7 +300,11 @@ Solver make_solver(const Chain& chain, const std::vector<std::string>& component
     if (!c) value_error("components: '" + name + "' is not one of: fx, fy, fz, mx, my, mz");
     task.components.push_back(*c);
   }
-  if (!joints.is_none()) task.joints = joint_list(joints, "joints");
+  if (!joints.is_none()) {
+    task.joints = joint_list(joints, "joints");
+    // The C++ task reads an empty list as "all joints"; here that is None, said so.
+    if (task.joints.empty()) value_error("joints: the list is empty (None means every joint of the chain)");
+  }
   task.rank_tolerance = rank_tolerance;
   // The task joints as the Solver will use them (resolve_task throws naming the problem).
   const ForceTask resolved = resolve_task(chain, task);
@@ -360,6 +383,25 @@ struct BatchOutput {
   }
 };
 
+// `threads=`: None (0: the library's default, the machine's cores) or a whole number within
+// the thread budget (ftforce/threads.hpp), with the CLI's words.
+int threads_arg(py::handle threads) {
+  if (threads.is_none()) return 0;
+  long long requested = 0;
+  try {
+    if (py::isinstance<py::bool_>(threads) || py::isinstance<py::float_>(threads)) throw py::cast_error();
+    requested = py::cast<long long>(threads);
+  } catch (py::cast_error&) {
+    value_error("threads: expected None or a number >= 1");
+  }
+  if (requested < 1) value_error("threads: expected None or a number >= 1, got " + std::to_string(requested));
+  try {
+    return static_cast<int>(check_threads(requested, "threads:"));
+  } catch (const std::invalid_argument& e) {
+    value_error(e.what());
+  }
+}
+
 py::dict solve_batch(const Solver& solver, py::object q, py::object manipulator_force, py::object torque,
                      py::object human_force, py::object human_min, py::object human_max, py::object faults,
                      const std::string& strategy_name, py::object threads) {
@@ -387,21 +429,11 @@ py::dict solve_batch(const Solver& solver, py::object q, py::object manipulator_
   if (human_force.is_none()) std::fill_n(hf.array.mutable_data(), m, 0.0);
   if (human_min.is_none()) std::fill_n(hmin.array.mutable_data(), m, -kInf);
   if (human_max.is_none()) std::fill_n(hmax.array.mutable_data(), m, kInf);
-  const FaultSet fault = fault_set(joint_list(faults, "faults"));
+  const FaultSet fault = fault_arg(faults);
   const Strategy strategy = strategy_arg(strategy_name);
 
-  int workers = 0;
-  if (threads.is_none()) {
-    workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  } else {
-    try {
-      if (py::isinstance<py::bool_>(threads) || py::isinstance<py::float_>(threads)) throw py::cast_error();
-      workers = py::cast<int>(threads);
-    } catch (py::cast_error&) {
-      value_error("threads: expected None or a number >= 1");
-    }
-    if (workers < 1) value_error("threads: expected None or a number >= 1, got " + std::to_string(workers));
-  }
+  int workers = threads_arg(threads);
+  if (workers == 0) workers = default_threads();
   workers = static_cast<int>(std::clamp<py::ssize_t>(rows, 1, workers));
 
   BatchOutput out;
@@ -424,12 +456,31 @@ py::dict solve_batch(const Solver& solver, py::object q, py::object manipulator_
 
   // One Solver copy per thread (a Solver is not thread-safe); the caller's is left untouched.
   std::vector<Solver> solvers(static_cast<std::size_t>(workers), solver);
-  auto work = [&](int w) {
+  // Ctrl-C: the calling thread looks at Python's pending signals every 50 ms (with the GIL)
+  // and stops every worker within a row.
+  std::atomic<bool> stop{false};
+  bool interrupted = false;
+  auto last_check = std::chrono::steady_clock::now();
+  const auto poll_signals = [&] {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_check < std::chrono::milliseconds(50)) return;
+    last_check = now;
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      stop.store(true);
+    }
+  };
+  // Rows [rows * w / workers, rows * (w + 1) / workers) for worker w: the same rows per Solver
+  // copy for a given thread count, whatever the timing.
+  auto work = [&](int w, bool calling_thread) {
     Solver& s = solvers[static_cast<std::size_t>(w)];
     const py::ssize_t begin = rows * w / workers, end = rows * (w + 1) / workers;
     Cooperation c;
     Result r;
     for (py::ssize_t i = begin; i < end; ++i) {
+      if (stop.load(std::memory_order_relaxed)) return;
+      if (calling_thread) poll_signals();
       c.q = Eigen::Map<const Eigen::VectorXd>(qa.data() + i * n, n);
       if (by_force) {
         c.manipulator_force = Eigen::Map<const Eigen::VectorXd>(effort.row(i, m), m);
@@ -469,18 +520,34 @@ py::dict solve_batch(const Solver& solver, py::object q, py::object manipulator_
   };
   {
     py::gil_scoped_release release;
+    std::mutex mutex;
+    std::condition_variable done;
+    int finished = 0;
     std::vector<std::thread> pool;
-    int started = 1;
-    try {
-      pool.reserve(static_cast<std::size_t>(workers - 1));
-      for (; started < workers; ++started) pool.emplace_back(work, started);
-    } catch (const std::exception&) {
-      // No more threads to be had: this thread solves the chunks that have none.
+    // A thread the system will not start is ThreadStartError (RuntimeError), never a crash.
+    start_workers(
+        pool, workers - 1,
+        [&](int w) {
+          work(w, false);
+          {
+            std::lock_guard lock(mutex);
+            ++finished;
+          }
+          done.notify_one();
+        },
+        [&] { stop.store(true); });
+    work(0, true);
+    std::unique_lock lock(mutex);
+    while (finished < workers - 1) {
+      done.wait_for(lock, std::chrono::milliseconds(50));
+      lock.unlock();
+      poll_signals();
+      lock.lock();
     }
-    work(0);
-    for (int w = started; w < workers; ++w) work(w);
+    lock.unlock();
     for (std::thread& t : pool) t.join();
   }
+  if (interrupted) throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals set
   py::dict result;
   for (auto& [name, array] : out.arrays) result[py::str(name)] = array;
   return result;
@@ -624,6 +691,7 @@ Chain load_urdf(const std::string& path, const std::optional<std::string>& base,
 
 py::dict frames(const Chain& chain, py::object q) {
   const Eigen::VectorXd qv = q_arg(chain, q);
+  (void)tool_pose(chain, qv);  // forward_kinematics's checks (a NaN in q), with its message
   Kinematics fk;
   forward_kinematics(chain, qv, fk);
   const py::ssize_t n = chain.dof();
@@ -657,16 +725,60 @@ py::tuple limit_pair(const Chain& chain, Get get) {
 
 // ---- scenarios -------------------------------------------------------------------------------
 
-Scenario load_scenario(const std::string& path) {
+// A Scenario as Python holds it: the C++ value, and the text it was parsed from with its
+// folder (what pickle, copy and the Dask workers re-parse; a file edited since is not read).
+py::object scenario_object(Scenario scenario, const std::string& text, const std::string& base_dir) {
+  py::object object = py::cast(std::move(scenario));
+  object.attr("_text") = py::bytes(text);
+  object.attr("_base_dir") = base_dir;
+  return object;
+}
+
+// A Python signal (Ctrl-C) that interrupted a blocking read or open (EINTR) is raised as
+// itself (KeyboardInterrupt), not as the read error it caused.
+void raise_pending_signal() {
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+}
+
+py::object load_scenario(const std::string& path) {
+  // As load_scenario_file: the file read once (the input cap), parsed with its folder as the
+  // base of a relative URDF path.
+  std::string text;
   try {
-    return load_scenario_file(path);
-  } catch (const ScenarioError& error) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) {
-      PyErr_SetString(PyExc_FileNotFoundError, error.what());
-      throw py::error_already_set();
+    text = read_input_file(path);
+  } catch (const std::exception&) {
+    raise_pending_signal();
+    try {
+      (void)load_scenario_file(path);  // its ScenarioError names the file and the problem
+    } catch (const ScenarioError& error) {
+      std::error_code ec;
+      if (!std::filesystem::exists(path, ec)) {
+        PyErr_SetString(PyExc_FileNotFoundError, error.what());
+        throw py::error_already_set();
+      }
+      throw;
     }
     throw;
+  }
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const std::string base_dir = parent.empty() ? std::string(".") : parent.string();
+  return scenario_object(load_scenario_string(text, path, base_dir), text, base_dir);
+}
+
+// `_read_input(path)`: a file's bytes under the input cap (ftforce/input.hpp), as every reader
+// of the library reads them; FileNotFoundError or ValueError "<path>: cannot read: ...".
+py::bytes read_input(const std::string& path) {
+  try {
+    return py::bytes(read_input_file(path));
+  } catch (const std::exception& e) {
+    raise_pending_signal();
+    const std::string message = "'" + path + "': cannot read: " + e.what();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+      PyErr_SetString(PyExc_FileNotFoundError, message.c_str());
+      throw py::error_already_set();
+    }
+    value_error(message);
   }
 }
 
@@ -717,9 +829,17 @@ sweep::PoseSpec pose_spec(const std::string& grid, const std::string& samples, c
 
 py::dict sweep_plan(const Scenario& scenario, const std::string& grid, const std::string& samples,
                     const std::string& seed, const std::string& path, py::object path_text, bool per_fault) {
-  const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text), per_fault);
+  std::optional<sweep::Plan> made;
+  try {
+    made.emplace(scenario, pose_spec(grid, samples, seed, path, path_text), per_fault);
+  } catch (const std::exception&) {
+    raise_pending_signal();  // Ctrl-C while a path FIFO was read
+    throw;
+  }
+  const sweep::Plan& plan = *made;
   py::dict out;
   out["size"] = plan.size();
+  out["warnings"] = plan.warnings();
   out["columns"] = plan.columns();
   py::list text;
   for (std::size_t c = 0; c < plan.columns().size(); ++c) {
@@ -874,6 +994,10 @@ PYBIND11_MODULE(_core, m) {
       .def("frames", &frames, py::arg("q"),
            "Every frame at q, for drawing: dict with 'base' (4, 4), 'motion' (n, 4, 4) (joint i's motion frame: "
            "z is its axis), 'link' (n, 4, 4) (link frame i) and 'tool' (4, 4), all in the base (world) frame.")
+      .def(py::pickle([](const Chain& c) { return pystate::chain_state(c); },
+                      [](const py::tuple& t) { return pystate::chain_from(t); }))
+      .def("__copy__", [](const Chain& c) { return Chain(c); })
+      .def("__deepcopy__", [](const Chain& c, py::handle) { return Chain(c); }, py::arg("memo"))
       .def("__repr__", [](const Chain& c) {
         return "<ftforce.Chain '" + c.name() + "', " + std::to_string(c.dof()) + " joints>";
       });
@@ -944,6 +1068,23 @@ PYBIND11_MODULE(_core, m) {
                              "True: limits bound G + tau + U; False: tau + U.")
       .def_property_readonly("iterations", [](const PyResult& r) { return r.result.iterations; },
                              "(optimal) active-set iterations, all stages.")
+      .def(py::pickle(
+          [](const PyResult& r) {
+            return py::make_tuple(pystate::result_state(r.result), r.task_joints, r.components, r.message, r.m, r.nt);
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 6) throw py::value_error("pickled Result: expected 6 fields");
+            PyResult r;
+            r.result = pystate::result_from(t[0].cast<py::tuple>());
+            r.task_joints = t[1].cast<std::vector<int>>();
+            r.components = t[2].cast<std::vector<std::string>>();
+            r.message = t[3].cast<std::string>();
+            r.m = t[4].cast<int>();
+            r.nt = t[5].cast<int>();
+            return r;
+          }))
+      .def("__copy__", [](const PyResult& r) { return PyResult(r); })
+      .def("__deepcopy__", [](const PyResult& r, py::handle) { return PyResult(r); }, py::arg("memo"))
       .def("__repr__", [](const PyResult& r) {
         std::ostringstream out;
         out << "<ftforce.Result " << to_string(r.result.strategy) << " " << to_string(r.result.status);
@@ -996,7 +1137,7 @@ PYBIND11_MODULE(_core, m) {
           [](Solver& s, py::object q, py::object manipulator_force, py::object torque, py::object human_force,
              py::object human_min, py::object human_max, py::object faults, const std::string& strategy) {
             const Cooperation state = make_state(s, q, manipulator_force, torque, human_force, human_min, human_max);
-            const FaultSet fault = fault_set(joint_list(faults, "faults"));
+            const FaultSet fault = fault_arg(faults);
             const Strategy st = strategy_arg(strategy);
             Result result;
             s.solve(state, fault, st, result);
@@ -1021,15 +1162,30 @@ PYBIND11_MODULE(_core, m) {
            "human_change, final_jump (N, m), torque, torque_change (N, nt), final_jump_norm (N,), and flags "
            "human_saturated, human_active (N, m), torque_violation, torque_active (N, nt) (bool). Rows with "
            "status < 0 are NaN / False. Row i equals solve() on row i.")
+      .def(py::pickle(
+          // The robot, task and options; not the last state (the next solve sets one).
+          [](const Solver& s) {
+            return py::make_tuple(pystate::chain_state(s.chain()), pystate::task_state(s.task()),
+                                  pystate::options_state(s.options()));
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 3) throw py::value_error("pickled Solver: expected 3 fields");
+            return Solver(pystate::chain_from(t[0].cast<py::tuple>()), pystate::task_from(t[1].cast<py::tuple>()),
+                          pystate::options_from(t[2].cast<py::tuple>()));
+          }))
+      .def("__copy__", [](const Solver& s) { return Solver(s); })
+      .def("__deepcopy__", [](const Solver& s, py::handle) { return Solver(s); }, py::arg("memo"))
       .def("__repr__", [](const Solver& s) {
         return "<ftforce.Solver '" + s.chain().name() + "', " + std::to_string(s.task_size()) + " components, " +
                std::to_string(s.task_joint_count()) + " joints>";
       });
 
   // ---- Scenario
-  py::class_<Scenario>(m, "Scenario",
+  py::class_<Scenario>(m, "Scenario", py::dynamic_attr(),
                        "A parsed, validated scenario file (C++ ftforce::Scenario), in library units: joints 0-based, "
-                       "angles in rad, forces in N, torques in N m.")
+                       "angles in rad, forces in N, torques in N m. Pickled and copied as the text it was read "
+                       "from (a file edited since is not read again; a relative URDF path is resolved against the "
+                       "scenario's folder, which the unpickling process must see).")
       .def_property_readonly("source", [](const Scenario& s) { return s.source; }, "The file path.")
       .def_property_readonly("robot", [](const Scenario& s) { return s.robot.name; }, "Robot name for output.")
       .def_property_readonly("chain", [](const Scenario& s) { return s.chain; }, "The robot Chain.")
@@ -1080,12 +1236,38 @@ PYBIND11_MODULE(_core, m) {
             d["human_max"] = to_numpy(s.state.human_max);
             return d; },
            "The state before the fault as keyword arguments of Solver.solve: solver.solve(**sc.state(), faults=..., strategy=...).")
+      .def("__reduce__",
+           [](py::object self) {
+             if (!py::hasattr(self, "_text")) throw py::type_error("this Scenario holds no source text to pickle");
+             const std::string base_dir = std::filesystem::absolute(self.attr("_base_dir").cast<std::string>()).string();
+             // A Python function (a pybind11 one pickles its capsule, not itself by name).
+             return py::make_tuple(py::module_::import("ftforce").attr("_scenario_from_text"),
+                                   py::make_tuple(self.attr("_text"), self.cast<const Scenario&>().source, base_dir));
+           })
+      .def("__copy__",
+           [](py::object self) {
+             py::object copy = py::cast(Scenario(self.cast<const Scenario&>()));
+             copy.attr("__dict__").attr("update")(self.attr("__dict__"));
+             return copy;
+           })
+      .def("__deepcopy__",
+           [](py::object self, py::handle) {
+             py::object copy = py::cast(Scenario(self.cast<const Scenario&>()));
+             copy.attr("__dict__").attr("update")(self.attr("__dict__"));
+             return copy;
+           },
+           py::arg("memo"))
       .def("__repr__", [](const Scenario& s) { return "<ftforce.Scenario '" + s.source + "', robot '" + s.robot.name + "'>"; });
 
   m.def(
       "load_scenario_text",
-      [](const std::string& text, const std::string& source, const std::string& base_dir) {
-        return load_scenario_string(text, source, base_dir);
+      [](py::object text, const std::string& source, const std::string& base_dir) {
+        // The file's bytes, UTF-8 or not (as the CLI reads them), or a str (encoded as UTF-8).
+        if (!py::isinstance<py::bytes>(text) && !py::isinstance<py::str>(text)) {
+          throw py::type_error("text: expected bytes or str");
+        }
+        const std::string bytes = text.cast<std::string>();
+        return scenario_object(load_scenario_string(bytes, source, base_dir), bytes, base_dir);
       },
       py::arg("text"), py::arg("source"), py::arg("base_dir") = "",
       "Parse scenario text (what a Dask worker gets): `source` names it in messages, a relative URDF path "
@@ -1106,6 +1288,15 @@ PYBIND11_MODULE(_core, m) {
         py::arg("end") = py::none(), py::arg("threads") = 0, py::arg("format") = "csv",
         "Poses [begin, end) of a sweep as the text `ftforce sweep` writes (header included, global pose "
         "indices), solved in C++ threads (threads <= 0: the machine's cores) with the GIL released.");
+  m.def("_read_input", &read_input, py::arg("path"),
+        "The bytes of the file at `path`, read under the input cap of every file ftforce reads "
+        "(FTFORCE_MAX_INPUT_BYTES, 16 MiB by default; a FIFO or a device too). FileNotFoundError, or "
+        "ValueError naming the path and the problem.");
+  m.def("max_threads", &max_threads,
+        "The thread budget of sweep(threads=) and Solver.solve_batch(threads=): 4 per core of the machine.");
+  m.def("_threads_arg", &threads_arg, py::arg("threads"),
+        "threads= checked as the C++ front ends check it: None -> 0 (the machine's cores), else a whole number "
+        "within max_threads(); ValueError otherwise.");
   m.def("load_scenario", &load_scenario, py::arg("path"),
         "Read and validate a scenario file (docs/scenario-format.md). ScenarioError (a ValueError) names "
         "the file, line and key; FileNotFoundError for a missing file.");

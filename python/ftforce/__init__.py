@@ -35,6 +35,7 @@ from ._core import (  # noqa: F401  (re-exported API)
     fault_table as _fault_table,
     load_scenario as _load_scenario,
     load_urdf as _load_urdf,
+    max_threads,
     robot,
     robot_names,
     solve_scenario as _solve_scenario,
@@ -43,7 +44,7 @@ from ._core import (  # noqa: F401  (re-exported API)
 __all__ = [
     "MAX_DOF", "MAX_TASK", "Chain", "Result", "Scenario", "ScenarioError", "Solver",
     "Status", "__version__", "dh", "load_scenario", "load_urdf", "robot", "robot_names",
-    "solve_scenario", "fault_table", "sweep", "simulate", "SimulationError",
+    "solve_scenario", "fault_table", "sweep", "simulate", "SimulationError", "max_threads",
 ]
 
 
@@ -70,6 +71,13 @@ def load_scenario(path) -> Scenario:
     >>> sc = ftforce.load_scenario("examples/scenarios/paper_case2.yaml")
     """
     return _load_scenario(_os.fspath(path))
+
+
+def _scenario_from_text(text, source, base_dir) -> Scenario:
+    """How a pickled Scenario comes back: its text parsed again (``Scenario.__reduce__``)."""
+    from . import _core
+
+    return _core.load_scenario_text(text, source, base_dir)
 
 
 def solve_scenario(scenario) -> dict:
@@ -157,10 +165,15 @@ def _pose_spec(grid=None, samples=None, seed=None, path=None) -> dict:
             raise ValueError(f"{name}: expected a whole number, got {value!r}") from None
 
     if grid is not None and not isinstance(grid, str):
-        # A sequence of (joint, from, to, count) tuples, joints 1-based as in the CLI.
+        # A sequence of (joint, from, to, count) tuples, joints 1-based as in the CLI. A bool is
+        # not a number here (True would be joint 1).
+        def field(k, v):
+            if isinstance(v, bool) or isinstance(v, str):
+                raise TypeError
+            return repr(float(v)) if k in (1, 2) else str(_operator_index(v))
+
         try:
-            grid = ",".join(":".join(repr(float(v)) if k in (1, 2) else str(_operator_index(v))
-                                     for k, v in enumerate(axis)) for axis in grid)
+            grid = ",".join(":".join(field(k, v) for k, v in enumerate(axis)) for axis in grid)
         except (TypeError, ValueError):
             raise ValueError("grid: expected a text 'J:FROM:TO:COUNT[,...]' or a sequence of "
                              "(joint, from, to, count) with 1-based joints") from None
@@ -169,11 +182,21 @@ def _pose_spec(grid=None, samples=None, seed=None, path=None) -> dict:
 
 
 def _threads(threads) -> int:
-    if threads is None:
-        return 0
-    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+    """``threads=`` as the C++ front ends take it: None (0, the machine's cores) or a whole
+    number within ``max_threads()`` (4 per core); ``ValueError`` with their message otherwise."""
+    from . import _core
+
+    if isinstance(threads, bool) or not (threads is None or isinstance(threads, int) or hasattr(threads, "__index__")):
         raise ValueError(f"threads: expected None or a number >= 1, got {threads!r}")
-    return threads
+    return _core._threads_arg(None if threads is None else _operator_index(threads))
+
+
+def _warn(plan: dict) -> None:
+    """The sweep's warnings (poses outside the joint limits), as the CLI prints them."""
+    import warnings
+
+    for message in plan.get("warnings", []):
+        warnings.warn(message, UserWarning, stacklevel=3)
 
 
 def _frame(text: str, plan: dict):
@@ -212,8 +235,11 @@ def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None,
     (``"2+4"``, 1-based); a cell the CSV leaves empty is NaN (numbers) or ``""`` (text), so an
     integer column with a pose without an answer (``rank``) is float.
 
-    Solved in C++ threads (``threads``: default the machine's cores; the rows do not depend
-    on it) with the GIL released; Ctrl-C stops it (``KeyboardInterrupt``). Bad options raise
+    Solved in C++ threads (``threads``: default the machine's cores, at most
+    ``max_threads()``, 4 per core; the rows do not depend on it) with the GIL released;
+    Ctrl-C stops it (``KeyboardInterrupt``). The path file is read under the input cap of
+    every file ftforce reads (16 MiB, ``FTFORCE_MAX_INPUT_BYTES``); poses outside the joint
+    limits are solved as given, with a ``UserWarning`` (the CLI's warning). Bad options raise
     ``ValueError`` with the CLI's message (``--grid entry 1 '2:0:1' is not J:FROM:TO:COUNT``).
 
     >>> df = ftforce.sweep("examples/scenarios/paper_case2.yaml", grid="2:40:80:9,3:-10:30:9")
@@ -225,9 +251,23 @@ def sweep(scenario, grid=None, samples=None, seed=None, path=None, threads=None,
         scenario = load_scenario(scenario)
     spec = _pose_spec(grid, samples, seed, path)
     workers = _threads(threads)
+    if spec["path"]:
+        spec["path_text"] = _read_path(spec["path"])  # read once, for the plan and the rows alike
     plan = _core._sweep_plan(scenario, per_fault=per_fault, **spec)
+    _warn(plan)
     text = _core._sweep_text(scenario, per_fault=per_fault, threads=workers, **spec)
     return _frame(text, plan)
+
+
+def _read_path(path):
+    """The path CSV's bytes through the C++ reader (the input cap of every file ftforce
+    reads), or None when it cannot be read: the plan then says why, with the CLI's message."""
+    from . import _core
+
+    try:
+        return _core._read_input(path)
+    except (OSError, ValueError):
+        return None
 
 
 def _operator_index(value):

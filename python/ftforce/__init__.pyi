@@ -6,7 +6,7 @@ from typing import Any, Dict, Optional, Sequence, Tuple, Union
 from ._core import (MAX_DOF as MAX_DOF, MAX_TASK as MAX_TASK, Chain as Chain, Result as Result,
                     Scenario as Scenario, ScenarioError as ScenarioError, SimulationError as SimulationError,
                     Solver as Solver, Status as Status, __version__ as __version__, dh as dh,
-                    robot as robot, robot_names as robot_names)
+                    max_threads as max_threads, robot as robot, robot_names as robot_names)
 
 PathLike = Union[str, os.PathLike]
 

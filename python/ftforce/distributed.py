@@ -5,9 +5,10 @@ same library call as ``ftforce.sweep``, in the worker's process) and returns the
 rows; the client joins them in pose order and reads them once, so the DataFrame equals
 ``ftforce.sweep``'s row for row, whatever the chunks and the workers.
 
-What travels to the workers is plain text, which pickles: the scenario file's contents (with
-its name and folder, for messages and relative URDF paths) and, for ``path``, the path CSV's
-contents. Each worker needs the ``ftforce`` package importable (the .deb, or ``PYTHONPATH``);
+What travels to the workers is plain text, which pickles: the scenario's text as it was read
+(a ``Scenario`` object's own, never the file again; with its name and folder, for messages
+and relative URDF paths) and, for ``path``, the path CSV's contents, read by the same C++
+reader as every file ftforce reads (the input cap, bytes that are not UTF-8 kept as they are). Each worker needs the ``ftforce`` package importable (the .deb, or ``PYTHONPATH``);
 a scenario whose URDF is a relative path needs that file at the same place on every worker
 (bundled robot files and inline DH tables need nothing). See docs/python.md.
 """
@@ -15,20 +16,25 @@ from __future__ import annotations
 
 import functools
 import math
+import operator
 import os
 
-from . import Scenario, _core, _frame, _pose_spec, _threads, load_scenario
+from . import Scenario, _core, _frame, _pose_spec, _read_path, _threads, _warn, load_scenario
 
-__all__ = ["sweep"]
+__all__ = ["sweep", "MAX_TASKS"]
+
+# The most tasks one sweep submits: each is a future and a key on the scheduler, so 10^8 of
+# them (a 10^12-pose grid in chunks of 10^4) would exhaust the client's memory before any ran.
+MAX_TASKS = 100_000
 
 
 @functools.lru_cache(maxsize=8)
-def _scenario(text: str, source: str, base_dir: str):
+def _scenario(text: bytes, source: str, base_dir: str):
     """The worker's parsed scenario, kept for the chunks that follow (parsing is per process)."""
     return _core.load_scenario_text(text, source, base_dir)
 
 
-def _run_chunk(text: str, source: str, base_dir: str, spec: dict, per_fault: bool, begin: int, end: int,
+def _run_chunk(text: bytes, source: str, base_dir: str, spec: dict, per_fault: bool, begin: int, end: int,
                threads: int) -> str:
     """Runs on a worker: poses [begin, end) as the CLI's CSV text (header and rows)."""
     scenario = _scenario(text, source, base_dir)
@@ -48,7 +54,10 @@ def sweep(client, scenario, grid=None, samples=None, seed=None, path=None, per_f
     ``ftforce.sweep`` (and are checked here, on the client, with the same ``ValueError``
     messages, before any task is submitted). ``chunk_size``: poses per task (default: the
     poses split into about four tasks per worker thread, at most 10 000 poses each);
-    ``threads``: C++ threads per task (default 1: Dask's worker threads are the parallelism).
+    ``chunk_size`` is a whole number (numpy integers too), and the poses may make at most
+    ``MAX_TASKS`` (100 000) tasks: a larger sweep is a ``ValueError`` before anything is
+    submitted. ``threads``: C++ threads per task (default 1: Dask's worker threads are the
+    parallelism; at most ``ftforce.max_threads()``). A closed ``client`` is a ``ValueError``.
     ``progress=True`` shows ``dask.distributed.progress`` while the tasks run (a bar in a
     terminal, a widget in a notebook). The tasks are cancelled when this call is interrupted
     or a task fails.
@@ -60,29 +69,31 @@ def sweep(client, scenario, grid=None, samples=None, seed=None, path=None, per_f
     """
     from dask.distributed import progress as show_progress
 
-    if isinstance(scenario, Scenario):
-        source = scenario.source
-    else:
-        source = os.fspath(scenario)
-        scenario = load_scenario(source)  # the client's check: a bad file fails here, once
-    with open(source, encoding="utf-8") as file:
-        text = file.read()
-    base_dir = os.path.dirname(os.path.abspath(source))
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(os.fspath(scenario))  # the client's check: a bad file fails here, once
+    # The text this Scenario was parsed from (a file edited since is not read again).
+    text, source = scenario._text, scenario.source
+    base_dir = os.path.abspath(scenario._base_dir)
     spec = _pose_spec(grid, samples, seed, path)
     if spec["path"]:
-        try:
-            with open(spec["path"], encoding="utf-8") as file:
-                spec["path_text"] = file.read()
-        except OSError:
-            pass  # the plan below reports it with the CLI's message
+        spec["path_text"] = _read_path(spec["path"])  # None: the plan below says why, as the CLI
     workers = _threads(threads)
     plan = _core._sweep_plan(scenario, per_fault=per_fault, **spec)
+    _warn(plan)
     total = plan["size"]
+    if chunk_size is not None:
+        if isinstance(chunk_size, bool) or not hasattr(chunk_size, "__index__") or operator.index(chunk_size) < 1:
+            raise ValueError(f"chunk_size: expected None or a whole number >= 1, got {chunk_size!r}")
+        chunk_size = operator.index(chunk_size)  # numpy integers too
+    if getattr(client, "status", "running") in ("closing", "closed"):
+        raise ValueError(f"client: the Dask client is {client.status}; give one that is connected")
     if chunk_size is None:
         slots = max(1, sum(client.nthreads().values()))
         chunk_size = min(10000, max(1, math.ceil(total / (4 * slots))))
-    if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
-        raise ValueError(f"chunk_size: expected None or a number >= 1, got {chunk_size!r}")
+    tasks = math.ceil(total / chunk_size)
+    if tasks > MAX_TASKS:
+        raise ValueError(f"the sweep has {total} poses: {tasks} tasks of {chunk_size} poses, more than "
+                         f"{MAX_TASKS} (give a larger chunk_size, or fewer poses)")
 
     bounds = [(b, min(total, b + chunk_size)) for b in range(0, total, chunk_size)]
     futures = [client.submit(_run_chunk, text, source, base_dir, spec, per_fault, b, e, workers,
@@ -99,7 +110,7 @@ def sweep(client, scenario, grid=None, samples=None, seed=None, path=None, per_f
     return _frame(joined, plan)
 
 
-def _token(text: str, spec: dict, per_fault: bool) -> str:
+def _token(text: bytes, spec: dict, per_fault: bool) -> str:
     """A short name for the sweep's tasks on the dashboard (not a cache key: pure=False)."""
     import hashlib
 

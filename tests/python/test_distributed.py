@@ -85,3 +85,54 @@ def test_distributed_errors_before_any_task(client, case, tmp_path):
         ftforce.distributed.sweep(client, case, samples=3, chunk_size=0)
     with pytest.raises(FileNotFoundError):
         ftforce.distributed.sweep(client, tmp_path / "missing.yaml", samples=3)
+
+
+# ---- issue 26, row 11 and row 17's Dask parts ---------------------------------------------------
+
+def test_distributed_sends_the_scenario_it_was_given_not_the_file(client, tmp_path):
+    path = tmp_path / "edited.yaml"
+    # A byte that is not UTF-8 (in a comment): the CLI and the local sweep accept it.
+    path.write_bytes(CASE2.read_bytes() + b"# caf\xe9\n")
+    scenario = ftforce.load_scenario(path)
+    local = ftforce.sweep(scenario, grid="2:40:80:9")
+    path.write_text(CASE2.read_text().replace("force: [45, 70, 5]", "force: [1, 2, 3]"))  # edited since
+    remote = ftforce.distributed.sweep(client, scenario, grid="2:40:80:9", chunk_size=4)
+    assert remote.equals(local)  # (the workers re-read the edited file: every row failed)
+    assert not remote.equals(ftforce.sweep(path, grid="2:40:80:9"))
+
+
+def test_distributed_takes_numpy_integers_and_refuses_what_cannot_run(client, case):
+    import numpy as np
+
+    local = ftforce.sweep(case, samples=30, seed=2)
+    assert ftforce.distributed.sweep(client, case, samples=30, seed=2, chunk_size=np.int64(7)).equals(local)
+    # "chunk_size: expected None or a number >= 1, got 100" for np.int64(100).
+    with pytest.raises(ValueError, match="chunk_size: expected None or a whole number >= 1, got 2.5"):
+        ftforce.distributed.sweep(client, case, samples=3, chunk_size=2.5)
+    # A 10^6 x 10^6 grid built 10^8 chunk bounds on the client (5.3 GB, then MemoryError).
+    import time
+
+    start = time.monotonic()
+    with pytest.raises(ValueError, match=r"the sweep has 1000000000000 poses: 100000000 tasks of 10000 poses, "
+                                         r"more than 100000 \(give a larger chunk_size"):
+        ftforce.distributed.sweep(client, case, grid="2:0:1:1000000,3:0:1:1000000")
+    assert time.monotonic() - start < 10
+
+
+def test_distributed_reads_the_path_through_the_input_cap(client, case, tmp_path, monkeypatch):
+    path = tmp_path / "big.csv"
+    path.write_text("q1,q2,q3,q4,q5,q6\n" + "25,60,10,0,0,0\n" * 1000)
+    monkeypatch.setenv("FTFORCE_MAX_INPUT_BYTES", "4096")
+    with pytest.raises(ValueError, match="is larger than the input limit of 4 KiB"):
+        ftforce.distributed.sweep(client, case, path=path)
+
+
+def test_distributed_with_a_closed_client_is_a_value_error(case):
+    distributed = pytest.importorskip("dask.distributed")
+    cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0")
+    closed = distributed.Client(cluster)
+    closed.close()
+    cluster.close()
+    # It raised AttributeError ... 'ncores'.
+    with pytest.raises(ValueError, match="client: the Dask client is closed"):
+        ftforce.distributed.sweep(closed, case, samples=3)

@@ -282,6 +282,7 @@ def test_public_functions_have_stubs_and_docstrings():
         tree = ast.parse((folder / stub).read_text())
         names = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
         names |= {a.asname or a.name for n in tree.body if isinstance(n, ast.ImportFrom) for a in n.names}
+        names |= {n.target.id for n in tree.body if isinstance(n, ast.AnnAssign)}  # constants: MAX_TASKS: int
         for name in module.__all__:
             assert name in names, f"{stub} lacks {name}"
             value = getattr(module, name)
