@@ -27,6 +27,8 @@
 #include "signals.hpp"
 #include "text.hpp"
 
+#include "ftforce/version.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
@@ -148,7 +150,7 @@ int print_and_check(const std::string& text) {
 int main(int argc, char** argv) {
   ftforce::cli::signals::install();  // again: the static initialiser did it first
   try {
-    const std::string version = std::string("ftforce ") + FTFORCE_VERSION + "\n";
+    const std::string version = std::string("ftforce ") + ftforce::version() + "\n";
     if (argc >= 2 && std::string(argv[1]) == "--version") {
       if (argc > 2) return print_error("--version takes no other argument; got " + echo(argv[2]));
       return print_and_check(version);
@@ -157,7 +159,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     bool version_flag = false;  // handled above (only as the first argument), listed in --help
     app.add_flag("--version", version_flag, "Print the version and exit");
-    ftforce::cli::CommandRunner run;
+    CommandRunner run;
     register_all(app, run);
     try {
       app.parse(argc, argv);
