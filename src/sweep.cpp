@@ -311,6 +311,24 @@ Plan::Plan(const Scenario& scenario, const PoseSpec& spec, bool per_fault)
   }
 }
 
+namespace {
+
+// A joint the grid does not move, in the file's unit as the file wrote it: -15 deg, not the
+// radians divided back (-14.999999999999998). Rounded to 15 significant digits only when the
+// rounded value is the same pose (times `factor` it is `q` again), so the row reruns as printed.
+double as_in_file(double q, double factor) {
+  const double shown = q * (1.0 / factor);
+  char text[40];
+  const std::to_chars_result written = std::to_chars(text, text + sizeof text, shown, std::chars_format::general, 15);
+  if (written.ec != std::errc()) return shown;
+  double rounded = shown;
+  const std::from_chars_result read = std::from_chars(text, written.ptr, rounded);
+  if (read.ec != std::errc() || read.ptr != written.ptr) return shown;
+  return rounded * factor == q ? rounded : shown;
+}
+
+}  // namespace
+
 void Plan::fill(std::size_t index, JointVector& q, JointVector& q_out) const {
   const Scenario& s = *scenario_;
   const int n = s.chain.dof();
@@ -318,7 +336,7 @@ void Plan::fill(std::size_t index, JointVector& q, JointVector& q_out) const {
   switch (kind_) {
     case Kind::Grid:
       q = s.state.q;
-      for (int j = 0; j < n; ++j) q_out[j] = q[j] * (1.0 / factor_[static_cast<std::size_t>(j)]);
+      for (int j = 0; j < n; ++j) q_out[j] = as_in_file(q[j], factor_[static_cast<std::size_t>(j)]);
       for (std::size_t a = 0; a < axes_.size(); ++a) {
         const int j = axes_[a].joint;
         q_out[j] = analysis::grid_value(axes_, a, index);

@@ -481,6 +481,33 @@ TEST(HostileGrid, ARowRerunsFromItsOwnText) {
   }());
 }
 
+TEST(HostileGrid, JointsTheGridDoesNotMoveAreAsTheFileWroteThem) {
+  // iiwa14_two_locked writes q: [10, 35, -15, -70, 20, 55, -30] deg; the columns the grid does
+  // not move printed the radians divided back: q3 -14.999999999999998, q7 -29.999999999999996.
+  const std::string file = FTFORCE_SOURCE_DIR "/examples/scenarios/iiwa14_two_locked.yaml";
+  const ftforce::test::CliRun run = run_cli({"sweep", file, "--grid", "2:0:30:3"});
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::vector<std::string> lines = lines_of(run.out);
+  ASSERT_EQ(lines.size(), 4u) << run.out;
+  const std::vector<std::string> written = {"10", "", "-15", "-70", "20", "55", "-30"};
+  std::string path = "q1,q2,q3,q4,q5,q6,q7\n";
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> cells = cells_of(lines[i]);
+    for (std::size_t j = 0; j < written.size(); ++j) {
+      if (j != 1) {
+        EXPECT_EQ(cells.at(j + 1), written[j]) << lines[i];
+      }
+      path += cells.at(j + 1) + (j + 1 < written.size() ? "," : "\n");
+    }
+  }
+  // The pose solved is the one printed: the rows as a --path give the same rows.
+  const TempDir dir;
+  write(dir / "path.csv", path);
+  const ftforce::test::CliRun again = run_cli({"sweep", file, "--path", (dir / "path.csv").string()});
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(again.out, run.out);
+}
+
 // ---- rows 10, 14, 15, 16: messages ----------------------------------------------------------------
 
 TEST(HostileMessages, PathHeadersAndCellsAreCutAndEscaped) {
