@@ -5,7 +5,11 @@
 // Joints are 0-based here as in the C++ API; solve_scenario's JSON is 1-based, as the CLI's.
 #include "ftforce/ftforce.hpp"
 #include "ftforce/analysis.hpp"
+#include "ftforce/cartesian.hpp"
+#include "ftforce/dh_table.hpp"
+#include "ftforce/ik.hpp"
 #include "ftforce/input.hpp"
+#include "ftforce/limits.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/simulation.hpp"
@@ -14,6 +18,7 @@
 #include "ftforce/urdf.hpp"
 
 #include "state.hpp"
+#include "../src/suggest.hpp"  // "did you mean" for a row's keys, as the scenario reader suggests
 #include "../src/text.hpp"  // how names are quoted in messages, as the library quotes them
 
 #include <pybind11/numpy.h>
@@ -27,6 +32,7 @@
 #include <condition_variable>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -289,6 +295,109 @@ Cooperation make_state(const Solver& solver, py::handle q, py::handle manipulato
   return c;
 }
 
+double number(py::handle object, const std::string& name) {
+  try {
+    if (py::isinstance<py::str>(object) || py::isinstance<py::bool_>(object)) throw py::cast_error();
+    return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(object)));
+  } catch (py::error_already_set&) {
+  } catch (py::cast_error&) {
+  }
+  value_error(name + ": expected a number");
+}
+
+// ---- limits ----------------------------------------------------------------------------------
+
+// A number read for a limit or a DH row: not text, not a bool, not NaN, and an infinity only
+// where `allowed` says (ftforce/number.hpp, the scenario reader's messages).
+double checked_number(py::handle object, const std::string& name, AllowedInfinity allowed) {
+  const double value = number(object, name);
+  const std::string problem = finite_problem(value, allowed);
+  if (!problem.empty()) value_error(name + ": " + problem);
+  return value;
+}
+
+// A limit given to Python, as limits::read asks for it (ftforce/limits.hpp, the one grammar of
+// the scenario file's limits): the word "none"; a number (the symmetric limit of every entry);
+// a dict {"min": ..., "max": ...} or a pair (min, max), each side a number or an array of one
+// value per entry. `expected` is the message for a value of another shape.
+class PyLimit final : public limits::Value {
+ public:
+  PyLimit(py::handle object, std::string name, std::string expected, bool side = false)
+      : object_(py::reinterpret_borrow<py::object>(object)),
+        name_(std::move(name)),
+        expected_(std::move(expected)),
+        side_(side) {}
+
+  limits::Shape shape() override {
+    if (py::isinstance<py::str>(object_)) {
+      return !side_ && object_.cast<std::string>() == "none" ? limits::Shape::NoneWord : limits::Shape::Other;
+    }
+    if (py::isinstance<py::dict>(object_)) return side_ ? limits::Shape::Other : limits::Shape::Map;
+    if (py::isinstance<py::bool_>(object_)) return limits::Shape::Other;
+    if (py::isinstance<py::array>(object_)) {
+      const py::array a = py::reinterpret_borrow<py::array>(object_);
+      if (a.ndim() == 0) return limits::Shape::Number;
+      if (side_) return limits::Shape::List;
+      return a.ndim() == 1 && a.shape(0) == 2 ? limits::Shape::Map : limits::Shape::Other;
+    }
+    if (py::isinstance<py::sequence>(object_)) {
+      if (side_) return limits::Shape::List;
+      return py::len(object_) == 2 ? limits::Shape::Map : limits::Shape::Other;
+    }
+    if (py::isinstance<py::float_>(object_) || py::isinstance<py::int_>(object_) || py::hasattr(object_, "__float__")) {
+      return limits::Shape::Number;
+    }
+    return limits::Shape::Other;
+  }
+  void check_sides() override {
+    if (!py::isinstance<py::dict>(object_)) return;  // a pair has two sides and nothing else
+    for (auto [key, value] : object_.cast<py::dict>()) {
+      const std::string name = py::str(key);
+      if (name != "min" && name != "max") value_error(name_ + "." + name + ": unknown key (expected min, max)");
+    }
+  }
+  std::unique_ptr<limits::Value> side(bool max, const std::string& hint) override {
+    const char* key = max ? "max" : "min";
+    if (py::isinstance<py::dict>(object_)) {
+      const py::dict map = object_.cast<py::dict>();
+      if (!map.contains(key)) value_error(name_ + "." + key + ": missing required key (" + hint + ")");
+      return std::make_unique<PyLimit>(map[key], name_ + "." + key, expected_, true);
+    }
+    const py::sequence pair = object_.cast<py::sequence>();
+    return std::make_unique<PyLimit>(pair[max ? 1 : 0], name_ + (max ? "[1]" : "[0]"), expected_, true);
+  }
+  double number(AllowedInfinity allowed) override { return checked_number(object_, name_, allowed); }
+  std::vector<double> numbers(std::size_t size, const std::string&, AllowedInfinity allowed) override {
+    const auto n = static_cast<py::ssize_t>(size);
+    const std::string shape = shape_text({n});
+    Array a = as_array(object_, name_, "() or " + shape);
+    std::vector<double> out(size);
+    // (A number on a side is the grammar's: limits::read asks for it by number().)
+    if (a.ndim() == 1 && a.shape(0) == n) {
+      for (py::ssize_t i = 0; i < n; ++i) {
+        const double value = a.at(i);
+        const std::string problem = finite_problem(value, allowed);
+        if (!problem.empty()) value_error(name_ + "[" + std::to_string(i) + "]: " + problem);
+        out[static_cast<std::size_t>(i)] = value;
+      }
+    } else {
+      value_error(name_ + ": expected a number or shape " + shape + ", got " + shape_of(a));
+    }
+    return out;
+  }
+  [[noreturn]] void fail(const std::string& problem) override { value_error(name_ + ": " + problem); }
+  [[noreturn]] void fail_entry(std::size_t index, const std::string& problem) override {
+    value_error(name_ + "[" + std::to_string(index) + "]: " + problem);
+  }
+  [[noreturn]] void fail_shape() override { value_error(name_ + ": " + expected_); }
+
+ private:
+  py::object object_;
+  std::string name_;
+  std::string expected_;
+  bool side_;
+};
+
 Solver make_solver(const Chain& chain, const std::vector<std::string>& components, py::object joints,
                    const std::string& frame, py::object torque_limits, py::object gravity, const std::string& prefer,
                    py::object weights, double rank_tolerance, double jump_tolerance, double tie_tolerance,
@@ -337,33 +446,22 @@ Solver make_solver(const Chain& chain, const std::vector<std::string>& component
   options.tie_tolerance = tie_tolerance;
   options.max_iterations = max_iterations;
   options.fast_paths = fast_paths;
-  if (py::isinstance<py::str>(torque_limits)) {
-    if (torque_limits.cast<std::string>() != "none") {
-      value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
+  if (!torque_limits.is_none()) {
+    // The scenario file's grammar of limits (ftforce/limits.hpp), in Python's syntax.
+    PyLimit value(torque_limits, "torque_limits",
+                  "expected None, \"none\", a number (symmetric, every task joint) or a pair (min, max)");
+    limits::Spec spec;
+    spec.size = static_cast<std::size_t>(nt);
+    for (int j : resolved.joints) spec.labels.push_back("joint " + std::to_string(j + 1));
+    spec.why = "one per task joint";
+    spec.side_unit = "N m per task joint";
+    const limits::Bounds bounds = limits::read(value, spec);
+    if (bounds.none) {
+      options.no_torque_limits = true;
+    } else {
+      options.torque_min = Eigen::Map<const Eigen::VectorXd>(bounds.min.data(), nt);
+      options.torque_max = Eigen::Map<const Eigen::VectorXd>(bounds.max.data(), nt);
     }
-    options.no_torque_limits = true;
-  } else if (!torque_limits.is_none()) {
-    py::sequence pair;
-    try {
-      pair = torque_limits.cast<py::sequence>();
-    } catch (py::cast_error&) {
-      value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
-    }
-    if (pair.size() != 2) value_error("torque_limits: expected None, \"none\" or a pair (min, max)");
-    auto side = [&](py::handle object, const char* name) {
-      Array a = as_array(object, name, "() or " + shape_text({nt}));
-      TaskJointVector v(nt);
-      if (a.ndim() == 0) {
-        v.setConstant(*a.data());
-      } else if (a.ndim() == 1 && a.shape(0) == nt) {
-        v = Eigen::Map<const Eigen::VectorXd>(a.data(), nt);
-      } else {
-        value_error(std::string(name) + ": expected a number or shape " + shape_text({nt}) + ", got " + shape_of(a));
-      }
-      return v;
-    };
-    options.torque_min = side(pair[0], "torque_limits[0]");
-    options.torque_max = side(pair[1], "torque_limits[1]");
   }
   return Solver(chain, task, options);
 }
@@ -581,16 +679,123 @@ JointType joint_type_arg(const std::string& name, const std::string& where) {
   value_error(where + ".type: '" + name + "' is not one of: revolute, prismatic");
 }
 
-double number(py::handle object, const std::string& name) {
-  try {
-    if (py::isinstance<py::str>(object) || py::isinstance<py::bool_>(object)) throw py::cast_error();
-    return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(object)));
-  } catch (py::error_already_set&) {
-  } catch (py::cast_error&) {
-  }
-  value_error(name + ": expected a number");
+// The keys a Python row takes beyond the scenario file's (dh_table::row_keys()): the legacy
+// torque_min / torque_max (one torque_limit {min, max} by the same grammar) and the inertia.
+const std::vector<std::string>& python_row_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out = dh_table::row_keys();
+    for (const char* extra : {"torque_min", "torque_max", "inertia"}) out.emplace_back(extra);
+    return out;
+  }();
+  return keys;
 }
 
+// One row of ftforce.dh, as the DH table's checks ask for it (ftforce/dh_table.hpp): the
+// same checks and problem texts as an inline joint of a scenario file, at "rows[i].key". A
+// row is a dict of the file's keys (`type` defaults to revolute) or [a, alpha, d, offset] of
+// a revolute joint.
+class PyDhRow final : public dh_table::Row {
+ public:
+  PyDhRow(py::handle row, std::string where) : where_(std::move(where)) {
+    if (py::isinstance<py::dict>(row)) {
+      dict_ = row.cast<py::dict>();
+      for (auto item : dict_) {
+        const std::string key = py::str(item.first);
+        if (std::find(python_row_keys().begin(), python_row_keys().end(), key) == python_row_keys().end()) {
+          value_error(where_ + "." + key + ": unknown key " +
+                      detail::choices_hint(key, python_row_keys(), "expected one of"));
+        }
+      }
+      return;
+    }
+    Array a = as_array(row, where_, "(4,) [a, alpha, d, offset] or a dict");
+    if (a.ndim() != 1 || a.shape(0) != 4) {
+      value_error(where_ + ": expected shape (4,) [a, alpha, d, offset] or a dict, got " + shape_of(a));
+    }
+    const char* names[] = {"a", "alpha", "d", "offset"};
+    for (py::ssize_t i = 0; i < 4; ++i) dict_[names[i]] = py::float_(a.at(i));
+  }
+  bool has(std::string_view key) override {
+    if (key == "torque_limit") return contains("torque_limit") || contains("torque_min") || contains("torque_max");
+    return contains(key);
+  }
+  JointType type() override {
+    if (!contains("type")) return JointType::Revolute;
+    return joint_type_arg(py::str(at("type")), where_);
+  }
+  double number(std::string_view key, const std::string& hint, AllowedInfinity allowed) override {
+    if (!contains(key)) {
+      value_error(field(key) + ": missing required key" + (hint.empty() ? std::string() : " (" + hint + ")"));
+    }
+    return checked_number(at(key), field(key), allowed);
+  }
+  std::string name(std::string_view key) override {
+    const py::object value = at(key);
+    if (!py::isinstance<py::str>(value) || py::len(value) == 0) value_error(field(key) + ": expected a joint name");
+    return value.cast<std::string>();
+  }
+  Eigen::Vector3d vector3(std::string_view key, const std::string&) override {
+    Array a = vector_arg(at(key), field(key), 3);
+    Eigen::Vector3d out;
+    for (py::ssize_t i = 0; i < 3; ++i) {
+      const std::string problem = finite_problem(a.at(i), AllowedInfinity::None);
+      if (!problem.empty()) value_error(field(key) + "[" + std::to_string(i) + "]: " + problem);
+      out[i] = a.at(i);
+    }
+    return out;
+  }
+  std::unique_ptr<limits::Value> limit(std::string_view) override {
+    const std::string expected = "expected a number (symmetric limit), a pair (min, max) or {\"min\": ..., \"max\": ...}";
+    const bool apart = contains("torque_min") || contains("torque_max");
+    if (contains("torque_limit")) {
+      if (apart) value_error(field("torque_limit") + ": give torque_limit or torque_min / torque_max, not both");
+      return std::make_unique<PyLimit>(at("torque_limit"), field("torque_limit"), expected);
+    }
+    // torque_min / torque_max: the {min, max} form, an absent side unbounded.
+    py::dict sides;
+    sides["min"] = contains("torque_min") ? at("torque_min") : py::float_(-kInf);
+    sides["max"] = contains("torque_max") ? at("torque_max") : py::float_(kInf);
+    return std::make_unique<PyLimit>(sides, where_ + ".torque_min/torque_max", expected);
+  }
+  void extend(Joint& joint) override {
+    if (!contains("inertia")) return;
+    if (!joint.inertial) fail("inertia", "an inertia needs the link's mass (add 'mass')");
+    Array a = as_array(at("inertia"), field("inertia"), "(3, 3)");
+    if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
+      value_error(field("inertia") + ": expected shape (3, 3), got " + shape_of(a));
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) joint.inertial->inertia(i, j) = a.at(i, j);
+  }
+  [[noreturn]] void fail(std::string_view key, const std::string& problem) override {
+    value_error(field(key) + ": " + problem);
+  }
+  [[noreturn]] void fail_row(const std::string& problem) override { value_error(where_ + ": " + problem); }
+
+ private:
+  bool contains(std::string_view key) const { return dict_.contains(py::str(std::string(key))); }
+  py::object at(std::string_view key) const { return dict_[py::str(std::string(key))]; }
+  std::string field(std::string_view key) const { return where_ + "." + std::string(key); }
+  py::dict dict_;
+  std::string where_;
+};
+
+class PyDhTable final : public dh_table::Table {
+ public:
+  explicit PyDhTable(py::handle rows) {
+    for (py::handle row : py::iter(rows)) rows_.append(row);
+  }
+  std::size_t size() override { return py::len(rows_); }
+  std::unique_ptr<dh_table::Row> row(std::size_t i) override {
+    return std::make_unique<PyDhRow>(rows_[i], "rows[" + std::to_string(i) + "]");
+  }
+  [[noreturn]] void fail(const std::string& problem) override { value_error("rows: " + problem); }
+
+ private:
+  py::list rows_;
+};
+
+// ftforce.dh: the scenario file's inline DH table (dh_table::read_table), angles in rad.
 Chain make_dh(py::object rows, const std::string& convention, const std::string& name, py::object base,
               py::object tool) {
   DhConvention conv = DhConvention::Standard;
@@ -599,86 +804,11 @@ Chain make_dh(py::object rows, const std::string& convention, const std::string&
   } else if (convention != "standard") {
     value_error("convention: '" + convention + "' is not one of: standard, modified");
   }
-  std::vector<DhRow> table;
-  struct Extra {
-    std::string name;
-    double q_min = -kInf, q_max = kInf, torque_min = -kInf, torque_max = kInf;
-    std::optional<Inertial> inertial;
-  };
-  std::vector<Extra> extras;
-  std::size_t index = 0;
-  for (py::handle row : py::iter(rows)) {
-    const std::string where = "rows[" + std::to_string(index) + "]";
-    DhRow r;
-    Extra e;
-    if (py::isinstance<py::dict>(row)) {
-      for (auto [key_obj, value] : row.cast<py::dict>()) {
-        const std::string key = py::str(key_obj);
-        const std::string field = where + "." + key;
-        if (key == "a") r.a = number(value, field);
-        else if (key == "alpha") r.alpha = number(value, field);
-        else if (key == "d") r.d = number(value, field);
-        else if (key == "theta") r.theta = number(value, field);
-        else if (key == "offset") r.offset = number(value, field);
-        else if (key == "type") r.type = joint_type_arg(py::str(value), where);
-        else if (key == "name") e.name = py::str(value);
-        else if (key == "q_min") e.q_min = number(value, field);
-        else if (key == "q_max") e.q_max = number(value, field);
-        else if (key == "torque_min") e.torque_min = number(value, field);
-        else if (key == "torque_max") e.torque_max = number(value, field);
-        else if (key == "torque_limit") {
-          const double limit = number(value, field);
-          e.torque_min = -limit;
-          e.torque_max = limit;
-        } else if (key == "mass") {
-          if (!e.inertial) e.inertial = Inertial{};
-          e.inertial->mass = number(value, field);
-        } else if (key == "com") {
-          if (!e.inertial) e.inertial = Inertial{};
-          Array a = vector_arg(value, field, 3);
-          e.inertial->com = Eigen::Map<const Eigen::Vector3d>(a.data());
-        } else if (key == "inertia") {
-          if (!e.inertial) e.inertial = Inertial{};
-          Array a = as_array(value, field, "(3, 3)");
-          if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
-            value_error(field + ": expected shape (3, 3), got " + shape_of(a));
-          }
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) e.inertial->inertia(i, j) = a.at(i, j);
-        } else {
-          value_error(field + ": unknown key (expected a, alpha, d, theta, offset, type, name, q_min, q_max, "
-                      "torque_min, torque_max, torque_limit, mass, com, inertia)");
-        }
-      }
-    } else {
-      Array a = as_array(row, where, "(4,) [a, alpha, d, offset] or a dict");
-      if (a.ndim() != 1 || a.shape(0) != 4) {
-        value_error(where + ": expected shape (4,) [a, alpha, d, offset] or a dict, got " + shape_of(a));
-      }
-      r.a = a.at(0);
-      r.alpha = a.at(1);
-      r.d = a.at(2);
-      r.offset = a.at(3);
-    }
-    table.push_back(r);
-    extras.push_back(e);
-    ++index;
-  }
   const Transform b = base.is_none() ? Transform::Identity() : transform_arg(base, "base");
   const Transform t = tool.is_none() ? Transform::Identity() : transform_arg(tool, "tool");
-  const std::string description = std::string(to_string(conv)) + " DH table from Python";
-  const Chain plain = conv == DhConvention::Standard ? dh::standard(name, table, b, t, description)
-                                                     : dh::modified(name, table, b, t, description);
-  std::vector<Joint> joints = plain.joints();
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    if (!extras[i].name.empty()) joints[i].name = extras[i].name;
-    joints[i].q_min = extras[i].q_min;
-    joints[i].q_max = extras[i].q_max;
-    joints[i].torque_min = extras[i].torque_min;
-    joints[i].torque_max = extras[i].torque_max;
-    joints[i].inertial = extras[i].inertial;
-  }
-  return Chain(name, std::move(joints), b, t, description);
+  PyDhTable table(rows);
+  return dh_table::read_table(table, conv, dh_table::AngleUnit{.factor = 1.0, .name = "rad"}, name, b, t,
+                              std::string(to_string(conv)) + " DH table from Python");
 }
 
 [[noreturn]] void file_error(const std::string& path, const std::string& message) {
@@ -818,7 +948,7 @@ py::object fault_table(const Scenario& scenario, py::object up_to, bool strict) 
       value_error("up_to: expected None or a whole number");
     }
     try {
-      copy.faults = analysis::fault_sets_up_to(copy.task.joints, k);
+      copy.faults = fault_sets_up_to(copy.task.joints, k);
     } catch (const std::invalid_argument& e) {
       value_error(std::string("--up-to: ") + e.what());  // the CLI's message
     }
@@ -836,8 +966,11 @@ py::object fault_table(const Scenario& scenario, py::object up_to, bool strict) 
 }
 
 sweep::PoseSpec pose_spec(const std::string& grid, const std::string& samples, const std::string& seed,
-                          const std::string& path, py::object path_text) {
+                          const std::string& path, py::object path_text, const std::string& cartesian_grid,
+                          const std::string& max_step) {
   sweep::PoseSpec spec;
+  spec.cartesian_grid = cartesian_grid;
+  spec.max_step = max_step;
   spec.grid = grid;
   spec.samples = samples;
   spec.seed = seed;
@@ -850,10 +983,11 @@ sweep::PoseSpec pose_spec(const std::string& grid, const std::string& samples, c
 }
 
 py::dict sweep_plan(const Scenario& scenario, const std::string& grid, const std::string& samples,
-                    const std::string& seed, const std::string& path, py::object path_text, bool per_fault) {
+                    const std::string& seed, const std::string& path, py::object path_text, bool per_fault,
+                    const std::string& cartesian_grid, const std::string& max_step) {
   std::optional<sweep::Plan> made;
   try {
-    made.emplace(scenario, pose_spec(grid, samples, seed, path, path_text), per_fault);
+    made.emplace(scenario, pose_spec(grid, samples, seed, path, path_text, cartesian_grid, max_step), per_fault);
   } catch (const std::exception&) {
     raise_pending_signal();  // Ctrl-C while a path FIFO was read
     throw;
@@ -885,9 +1019,9 @@ py::dict sweep_plan(const Scenario& scenario, const std::string& grid, const std
 std::string sweep_text(const Scenario& scenario, const std::string& grid, const std::string& samples,
                        const std::string& seed, const std::string& path, py::object path_text, bool per_fault,
                        std::size_t begin, py::object end_object, int threads, const std::string& format,
-                       bool strict) {
+                       bool strict, const std::string& cartesian_grid, const std::string& max_step) {
   if (format != "csv" && format != "json") value_error("format: '" + format + "' is not one of: csv, json");
-  const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text), per_fault);
+  const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text, cartesian_grid, max_step), per_fault);
   const std::size_t end = end_object.is_none() ? plan.size() : end_object.cast<std::size_t>();
   std::atomic<bool> stop{false};
   bool interrupted = false;
@@ -930,6 +1064,181 @@ std::pair<std::string, std::string> simulate_text(const Scenario& scenario) {
     outcome = sim::simulate(scenario);
   }
   return {sim::to_csv(outcome), sim::summary_json(outcome)};
+}
+
+
+// ---- inverse kinematics (ik.hpp, cartesian.hpp) ------------------------------------------------
+
+py::handle ik_status_type;  // ftforce.IkStatus (an enum.IntEnum), set at import
+
+IkOptions ik_options(bool position_only, double position_tolerance, double orientation_tolerance, double time_budget,
+                     int max_attempts, int max_iterations, std::uint64_t seed) {
+  IkOptions o;
+  o.mode = position_only ? IkMode::Position : IkMode::Pose;
+  o.position_tolerance = position_tolerance;
+  o.orientation_tolerance = orientation_tolerance;
+  o.time_budget = time_budget;
+  o.max_attempts = max_attempts;
+  o.max_iterations = max_iterations;
+  o.seed = seed;
+  return o;
+}
+
+// One target from a row of `width` numbers: x, y, z[, qx, qy, qz, qw] (m, unit quaternion).
+Transform target_row(const double* v, py::ssize_t width, const std::string& name) {
+  for (py::ssize_t i = 0; i < width; ++i) {
+    if (!std::isfinite(v[i])) value_error(name + ": a value is not finite");
+  }
+  const Eigen::Quaterniond q = width == 7 ? cartesian::unit_quaternion(v[3], v[4], v[5], v[6], name + " qx, qy, qz, qw")
+                                          : Eigen::Quaterniond::Identity();
+  return cartesian::pose(Eigen::Vector3d(v[0], v[1], v[2]), q);
+}
+
+// The targets of `poses`: a (4, 4) transform, a row (7,) [x, y, z, qx, qy, qz, qw] or (3,)
+// (position only), or N such rows (N, 7) / (N, 3); `single` says which was given.
+std::vector<Transform> targets_arg(py::handle poses, bool position_only, bool& single) {
+  const py::ssize_t width = position_only ? 3 : 7;
+  const std::string expected = position_only ? "(3,) or (N, 3) [x, y, z]" : "(7,) or (N, 7) [x, y, z, qx, qy, qz, qw], or (4, 4)";
+  Array a = as_array(poses, "pose", expected);
+  std::vector<Transform> out;
+  single = true;
+  if (a.ndim() == 2 && a.shape(0) == 4 && a.shape(1) == 4) {
+    out.push_back(transform_arg(poses, "pose"));
+    single = true;
+    return out;
+  }
+  if (a.ndim() == 1 && a.shape(0) == width) {
+    out.push_back(target_row(a.data(), width, "pose"));
+    return out;
+  }
+  if (a.ndim() == 2 && a.shape(1) == width) {
+    single = false;
+    for (py::ssize_t k = 0; k < a.shape(0); ++k) {
+      out.push_back(target_row(a.data() + k * width, width, "pose " + std::to_string(k)));
+    }
+    return out;
+  }
+  value_error("pose: expected shape " + expected + ", got " + shape_of(a));
+}
+
+std::vector<Eigen::VectorXd> seeds_arg(const Chain& chain, py::handle q_seed, std::size_t count) {
+  std::vector<Eigen::VectorXd> seeds;
+  if (q_seed.is_none()) return seeds;
+  const py::ssize_t n = chain.dof();
+  Rows rows = rows_arg(q_seed, "q_seed", static_cast<py::ssize_t>(count), n, true);
+  const std::size_t k = rows.broadcast ? 1 : count;
+  for (std::size_t i = 0; i < k; ++i) {
+    seeds.push_back(Eigen::Map<const Eigen::VectorXd>(rows.row(static_cast<py::ssize_t>(i), n), n));
+    if (!seeds.back().allFinite()) value_error("q_seed: a value is not finite");
+  }
+  return seeds;
+}
+
+py::object ik_result_object(const Chain& chain, const IkResult& r);
+
+// Solves in chunks with the GIL released; a pending Python signal between chunks stops and raises.
+std::vector<IkResult> ik_solve_all(const Chain& chain, const IkOptions& options, const std::vector<Transform>& targets,
+                                   const std::vector<Eigen::VectorXd>& seeds, int threads) {
+  std::vector<IkResult> results;
+  results.reserve(targets.size());
+  const std::size_t chunk = 512;
+  for (std::size_t begin = 0; begin < targets.size(); begin += chunk) {
+    const std::size_t end = std::min(targets.size(), begin + chunk);
+    const std::vector<Transform> part(targets.begin() + static_cast<std::ptrdiff_t>(begin),
+                                      targets.begin() + static_cast<std::ptrdiff_t>(end));
+    std::vector<Eigen::VectorXd> part_seeds = seeds;
+    if (seeds.size() > 1) {
+      part_seeds.assign(seeds.begin() + static_cast<std::ptrdiff_t>(begin), seeds.begin() + static_cast<std::ptrdiff_t>(end));
+    }
+    std::vector<IkResult> solved;
+    {
+      py::gil_scoped_release release;
+      solved = cartesian::solve_all(chain, options, part, part_seeds, threads);
+    }
+    results.insert(results.end(), solved.begin(), solved.end());
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  return results;
+}
+
+py::object ik(const Chain& chain, py::handle poses, py::handle q_seed, bool position_only, double position_tolerance,
+              double orientation_tolerance, double time_budget, int max_attempts, int max_iterations, std::uint64_t seed,
+              int threads) {
+  if (threads < 0) value_error("threads: must be >= 0 (0: the machine's cores)");
+  const IkOptions options = ik_options(position_only, position_tolerance, orientation_tolerance, time_budget,
+                                       max_attempts, max_iterations, seed);
+  bool single = false;
+  const std::vector<Transform> targets = targets_arg(poses, position_only, single);
+  const std::vector<Eigen::VectorXd> seeds = seeds_arg(chain, q_seed, single ? 1 : targets.size());
+  const std::vector<IkResult> results = ik_solve_all(chain, options, targets, seeds, threads);
+  if (single) return ik_result_object(chain, results.front());
+  const auto count = static_cast<py::ssize_t>(results.size());
+  const py::ssize_t n = chain.dof();
+  py::array_t<double> q({count, n}), best({count, n});
+  py::array_t<double> position({count}), orientation({count});
+  py::array_t<long> iterations({count}), attempts({count}), status({count});
+  py::array_t<bool> ok({count});
+  py::list names;
+  auto vq = q.mutable_unchecked<2>();
+  auto vb = best.mutable_unchecked<2>();
+  for (py::ssize_t k = 0; k < count; ++k) {
+    const IkResult& r = results[static_cast<std::size_t>(k)];
+    const bool reached = r.status == IkStatus::Ok;
+    for (py::ssize_t j = 0; j < n; ++j) {
+      vb(k, j) = r.q[j];
+      vq(k, j) = reached ? r.q[j] : kNaN;
+    }
+    position.mutable_at(k) = r.position_error;
+    orientation.mutable_at(k) = r.orientation_error;
+    iterations.mutable_at(k) = r.iterations;
+    attempts.mutable_at(k) = r.attempts;
+    status.mutable_at(k) = static_cast<long>(r.status);
+    ok.mutable_at(k) = reached;
+    names.append(to_string(r.status));
+  }
+  py::dict out;
+  out["status"] = py::module_::import("numpy").attr("array")(names);
+  out["ok"] = ok;
+  out["q"] = q;
+  out["best_q"] = best;
+  out["position_error"] = position;
+  out["orientation_error"] = orientation;
+  out["iterations"] = iterations;
+  out["attempts"] = attempts;
+  return out;
+}
+
+Tool make_tool(py::handle offset, py::handle xyz, py::handle rpy, double mass, py::handle com) {
+  Tool tool;
+  if (!offset.is_none()) {
+    if (!xyz.is_none() || !rpy.is_none()) value_error("Tool: give offset (4, 4) or xyz/rpy, not both");
+    tool.offset = transform_arg(offset, "offset");
+  } else {
+    Eigen::Vector3d t = Eigen::Vector3d::Zero(), r = Eigen::Vector3d::Zero();
+    if (!xyz.is_none()) t = Eigen::Map<const Eigen::Vector3d>(vector_arg(xyz, "xyz", 3).data());
+    if (!rpy.is_none()) r = Eigen::Map<const Eigen::Vector3d>(vector_arg(rpy, "rpy", 3).data());
+    tool.offset = xyz_rpy(t, r);
+  }
+  if (!std::isfinite(mass) || mass < 0.0) value_error("Tool: mass must be finite and >= 0 (kg)");
+  tool.mass = mass;
+  if (!com.is_none()) {
+    tool.com = Eigen::Map<const Eigen::Vector3d>(vector_arg(com, "com", 3).data());
+    if (!tool.com.allFinite()) value_error("Tool: com has a value that is not finite");
+  }
+  return tool;
+}
+
+py::object ik_result_object(const Chain& chain, const IkResult& r) {
+  py::dict d;
+  d["status"] = ik_status_type(static_cast<int>(r.status));
+  d["q"] = to_numpy(r.q, chain.dof());
+  d["position_error"] = r.position_error;
+  d["orientation_error"] = r.orientation_error;
+  d["iterations"] = r.iterations;
+  d["attempts"] = r.attempts;
+  d["budget_spent"] = r.budget_spent;
+  d["beyond_reach"] = r.beyond_reach;
+  return py::module_::import("types").attr("SimpleNamespace")(**d);
 }
 
 }  // namespace
@@ -1009,8 +1318,15 @@ PYBIND11_MODULE(_core, m) {
                              "World (base) frame to the frame before joint 0, shape (4, 4).")
       .def_property_readonly("tool", [](const Chain& c) { return transform_numpy(c.tool()); },
                              "Last link frame to the tool frame, shape (4, 4).")
-      .def("with_tool", [](const Chain& c, py::object t) { return c.with_tool(transform_arg(t, "tool")); },
-           py::arg("tool"), "A copy with another tool transform (4, 4): how a TCP is added.")
+      .def(
+          "with_tool",
+          [](const Chain& c, py::object t) {
+            if (py::isinstance<Tool>(t)) return c.with_tool(t.cast<Tool>());
+            return c.with_tool(transform_arg(t, "tool"));
+          },
+          py::arg("tool"),
+          "A copy with a tool: a Tool mounts its TCP offset on the current tool frame and adds its payload to "
+          "the last link (the gravity torque includes it); a (4, 4) transform replaces the tool transform.")
       .def("with_base", [](const Chain& c, py::object t) { return c.with_base(transform_arg(t, "base")); },
            py::arg("base"), "A copy with another base transform (4, 4).")
       .def(
@@ -1064,7 +1380,117 @@ PYBIND11_MODULE(_core, m) {
         "theta (rad, fixed angle of a prismatic joint), offset (rad or m), type ('revolute' | 'prismatic'), "
         "and optionally name, q_min, q_max, torque_limit or torque_min/torque_max, mass (kg), com (3,) (m), "
         "inertia (3, 3) (kg m^2); or 4 numbers [a, alpha, d, offset] of a revolute joint. convention: "
-        "'standard' (distal, Corke) or 'modified' (Craig: a and alpha are a_{i-1}, alpha_{i-1}).");
+        "'standard' (distal, Corke) or 'modified' (Craig: a and alpha are a_{i-1}, alpha_{i-1}). Each row is "
+        "checked as a scenario file's inline joint, with the same messages (a revolute joint's theta, a "
+        "prismatic joint's d, mass on every link or none, ...).");
+
+
+  // ---- Tool and inverse kinematics
+  {
+    py::list members;
+    members.append(py::make_tuple("InvalidInput", -1));
+    members.append(py::make_tuple("Ok", 0));
+    members.append(py::make_tuple("NotReached", 1));
+    py::object st = py::module_::import("enum").attr("IntEnum")("IkStatus", members, py::arg("module") = "ftforce");
+    st.attr("__doc__") =
+        "Outcome of an inverse kinematics solve (C++ ftforce::IkStatus): Ok = 0 (the TCP is within both tolerances "
+        "of the target, by forward kinematics at q), NotReached = 1 (no attempt reached it within the budget; q is "
+        "the best found), InvalidInput = -1 (a target or seed that is not finite, a held joint outside the chain "
+        "or its limits).";
+    m.attr("IkStatus") = st;
+    ik_status_type = st;
+    ik_status_type.inc_ref();
+  }
+  py::class_<Tool>(m, "Tool",
+                   "A tool on a chain's tool frame (C++ ftforce::Tool): the TCP offset and the payload it carries. "
+                   "Tool(xyz=(3,), rpy=(3,), mass=0.0, com=(3,)) or Tool(offset=(4, 4), ...): xyz in m, rpy in rad "
+                   "(fixed axes X-Y-Z, as URDF), mass in kg, com (the payload's centre of mass) in m in the TCP frame. "
+                   "Chain.with_tool(tool) mounts it.")
+      .def(py::init(&make_tool), py::arg("offset") = py::none(), py::arg("xyz") = py::none(),
+           py::arg("rpy") = py::none(), py::arg("mass") = 0.0, py::arg("com") = py::none())
+      .def_property_readonly("offset", [](const Tool& t) { return transform_numpy(t.offset); },
+                             "The TCP in the chain's tool frame, shape (4, 4).")
+      .def_property_readonly("mass", [](const Tool& t) { return t.mass; }, "Payload mass, kg.")
+      .def_property_readonly("com", [](const Tool& t) { return to_numpy(t.com); },
+                             "Payload centre of mass in the TCP frame, shape (3,), m.")
+      .def("__repr__", [](const Tool& t) {
+        std::ostringstream out;
+        out << "<ftforce.Tool offset xyz [" << t.offset.translation().transpose() << "], mass " << t.mass << " kg>";
+        return out.str();
+      });
+
+  py::class_<IkSolver>(m, "IkSolver",
+                       "Inverse kinematics for one chain (C++ ftforce::IkSolver): damped least squares within the "
+                       "joint limits, from the seed, then seeded random restarts within the time budget. "
+                       "IkSolver(chain, position_only=False, position_tolerance=1e-9, orientation_tolerance=1e-9, "
+                       "time_budget=0.005, max_attempts=0, max_iterations=100, seed=1). A pose is a (4, 4) "
+                       "transform or [x, y, z, qx, qy, qz, qw] ([x, y, z] with position_only), base frame, m.")
+      .def(py::init([](const Chain& chain, bool position_only, double pt, double ot, double budget, int attempts,
+                       int iterations, std::uint64_t seed) {
+             return IkSolver(chain, ik_options(position_only, pt, ot, budget, attempts, iterations, seed));
+           }),
+           py::arg("chain"), py::arg("position_only") = false, py::arg("position_tolerance") = 1e-9,
+           py::arg("orientation_tolerance") = 1e-9, py::arg("time_budget") = 0.005, py::arg("max_attempts") = 0,
+           py::arg("max_iterations") = 100, py::arg("seed") = 1)
+      .def_property_readonly("chain", &IkSolver::chain, "The chain it solves for (a copy).")
+      .def_property_readonly("middle", [](const IkSolver& s) { return to_numpy(s.middle()); },
+                             "The default seed: the middle of the joint ranges, shape (n,).")
+      .def_property_readonly("reach", &IkSolver::reach,
+                             "Upper bound on the TCP's distance from the first joint's origin, m.")
+      .def(
+          "solve",
+          [](IkSolver& s, py::handle pose, py::handle q_seed, py::handle held) {
+            bool single = false;
+            const std::vector<Transform> t = targets_arg(pose, s.options().mode == IkMode::Position, single);
+            if (!single) value_error("pose: one pose here (ftforce.ik solves many)");
+            const Eigen::VectorXd seed = q_seed.is_none() ? Eigen::VectorXd(s.middle()) : q_arg(s.chain(), q_seed);
+            const FaultSet held_set = fault_set(held.is_none() ? std::vector<int>{} : joint_list(held, "held"));
+            IkResult r;
+            {
+              py::gil_scoped_release release;
+              s.solve(t.front(), seed, held_set, r);
+            }
+            return ik_result_object(s.chain(), r);
+          },
+          py::arg("pose"), py::arg("q_seed") = py::none(), py::arg("held") = py::none(),
+          "One solve: a SimpleNamespace(status (IkStatus), q (n,) (the answer, or the best found when not "
+          "reached; always within the limits), position_error (m), orientation_error (rad; NaN position-only), "
+          "iterations, attempts, budget_spent, beyond_reach). held: joints (0-based) kept at their q_seed values.")
+      .def(
+          "solve_distinct",
+          [](IkSolver& s, py::handle pose, py::handle q_seed, py::handle held, int max_solutions, double min_distance) {
+            bool single = false;
+            const std::vector<Transform> t = targets_arg(pose, s.options().mode == IkMode::Position, single);
+            if (!single) value_error("pose: one pose here");
+            if (max_solutions < 1 || max_solutions > 10000) value_error("max_solutions: must be in 1..10000");
+            const Eigen::VectorXd seed = q_seed.is_none() ? Eigen::VectorXd(s.middle()) : q_arg(s.chain(), q_seed);
+            const FaultSet held_set = fault_set(held.is_none() ? std::vector<int>{} : joint_list(held, "held"));
+            std::vector<IkResult> found(static_cast<std::size_t>(max_solutions));
+            int count = 0;
+            {
+              py::gil_scoped_release release;
+              count = s.solve_distinct(t.front(), seed, held_set, found, min_distance);
+            }
+            if (count < 0) value_error("solve_distinct: invalid input (a held joint outside the chain or its limits, or min_distance < 0)");
+            py::list out;
+            for (int k = 0; k < count; ++k) out.append(ik_result_object(s.chain(), found[static_cast<std::size_t>(k)]));
+            return out;
+          },
+          py::arg("pose"), py::arg("q_seed") = py::none(), py::arg("held") = py::none(), py::arg("max_solutions") = 8,
+          py::arg("min_distance") = 1e-3,
+          "Up to max_solutions answers that reach the pose, each farther than min_distance (max over the joints, "
+          "rad or m) from the others: a 6-joint arm's branches, points of a redundant arm's self-motion (hold a "
+          "joint with held). Spends the whole budget unless the list fills up. A list of the namespaces solve returns.");
+
+  m.def("ik", &ik, py::arg("chain"), py::arg("poses"), py::arg("q_seed") = py::none(), py::arg("position_only") = false,
+        py::arg("position_tolerance") = 1e-9, py::arg("orientation_tolerance") = 1e-9, py::arg("time_budget") = 0.005,
+        py::arg("max_attempts") = 0, py::arg("max_iterations") = 100, py::arg("seed") = 1, py::arg("threads") = 0,
+        "Inverse kinematics of one pose or many, as `ftforce ik`. poses: (4, 4), (7,) [x, y, z, qx, qy, qz, qw] or "
+        "(N, 7) (base frame, m, unit quaternions in ROS order); with position_only (3,) or (N, 3). q_seed: (n,) for "
+        "all or (N, n) per pose (default: the middle of the joint ranges). One pose gives what IkSolver.solve "
+        "gives; N poses a dict of arrays: status (str), ok (bool), q (N, n) (NaN rows where not reached), best_q, "
+        "position_error, orientation_error, iterations, attempts. Solved in C++ threads (threads=0: the machine's "
+        "cores) with the GIL released; the answers do not depend on the thread count.");
 
   // ---- Result
   py::class_<PyResult>(m, "Result",
@@ -1276,6 +1702,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("gravity", [](const Scenario& s) { return s.options.gravity; },
                              "True: torque limits bound the motor torque G + tau + U (when the model has inertials).")
       .def_property_readonly("warnings", [](const Scenario& s) { return s.warnings; }, "Non-fatal findings, one line each.")
+      .def_property_readonly("notes", [](const Scenario& s) { return s.notes; },
+                             "Facts beside the output, one line each: the q inverse kinematics found for pose:.")
       .def("solver", [](const Scenario& s) { return Solver(s.chain, s.task, s.options); },
            "A Solver with the scenario's robot, task and options (torque limits, gravity, prefer).")
       .def("state", [](const Scenario& s) {
@@ -1330,7 +1758,8 @@ PYBIND11_MODULE(_core, m) {
         "fault sets. The scenario's policies apply as in the CLI (on_unreachable: error, or strict=True as "
         "--strict, raises ScenarioError for a force the arm cannot make).");
   m.def("_sweep_plan", &sweep_plan, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
-        py::arg("path"), py::arg("path_text"), py::arg("per_fault"),
+        py::arg("path"), py::arg("path_text"), py::arg("per_fault"), py::arg("cartesian_grid") = "",
+        py::arg("max_step") = "",
         "Validates a sweep (the CLI's checks and messages, as ValueError) and returns {size, columns, "
         "text_columns}.");
   m.def("_simulate_text", &simulate_text, py::arg("scenario"),
@@ -1339,6 +1768,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("_sweep_text", &sweep_text, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
         py::arg("path"), py::arg("path_text"), py::arg("per_fault"), py::arg("begin") = 0,
         py::arg("end") = py::none(), py::arg("threads") = 0, py::arg("format") = "csv", py::arg("strict") = false,
+        py::arg("cartesian_grid") = "", py::arg("max_step") = "",
         "Poses [begin, end) of a sweep as the text `ftforce sweep` writes (header included, global pose "
         "indices), solved in C++ threads (threads <= 0: the machine's cores) with the GIL released. The "
         "CLI's warnings (poses whose force the arm cannot make) are issued as UserWarning; strict: as --strict.");

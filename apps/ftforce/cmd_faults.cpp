@@ -52,7 +52,7 @@ void register_faults(CLI::App& app, CommandRunner& run) {
     Scenario scenario = load_scenario_file(options->scenario);
     if (up_to) {
       try {
-        scenario.faults = analysis::fault_sets_up_to(scenario.task.joints, k);
+        scenario.faults = fault_sets_up_to(scenario.task.joints, k);
       } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--up-to: ") + e.what());
       }
@@ -71,6 +71,7 @@ void register_faults(CLI::App& app, CommandRunner& run) {
     } else {
       text = report::to_ranking_table(result);
     }
+    for (const std::string& note : scenario.notes) std::cerr << "ftforce: note: " << one_line(note) << "\n";  // the q of a pose
     for (const std::string& warning : result.warnings) std::cerr << "ftforce: warning: " << one_line(warning) << "\n";
     write_output(options->output, text);
     return report_failures(result);
