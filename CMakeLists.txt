@@ -106,6 +106,7 @@ set(FTFORCE_CORE_SOURCES
   src/suggest.cpp
   src/analysis.cpp
   src/sweep.cpp
+  src/threads.cpp
   src/version.cpp
   src/sim/fault_controller.cpp
 )
@@ -206,11 +207,14 @@ add_executable(ftforce_cli
   apps/ftforce/cmd_faults.cpp
   apps/ftforce/cmd_sweep.cpp
   apps/ftforce/cmd_simulate.cpp
+  apps/ftforce/signals.cpp
   apps/ftforce/cmd_ik.cpp
 )
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce ftforce_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(ftforce_cli PRIVATE ${FTFORCE_WARNINGS})
+# src/text.hpp: the library's quoting of echoed values (cut at 80 characters, escaped).
+target_include_directories(ftforce_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 # --- the bundled robot files (robots/, bundled.hpp) ------------------------------------------
 # The build folder mirrors the install layout: build/share/ftforce/robots is a link to the

@@ -654,7 +654,7 @@ TEST(SweepCli, OutputIsByteIdenticalForEveryThreadCount) {
   const fs::path scenario = write(dir, "case.yaml", kCase2 + "faults: {up_to: 2}\n");
   for (const std::vector<std::string>& extra :
        {std::vector<std::string>{"--samples", "300", "--seed", "11"},
-        std::vector<std::string>{"--grid", "2:0:120:9,3:-60:60:7", "--format", "json"},
+        std::vector<std::string>{"--grid", "2:0:120:9,3:-60:40:6", "--format", "json"},  // within the limits: no warning
         std::vector<std::string>{"--samples", "50", "--per-fault"}}) {
     std::string first;
     for (const char* threads : {"1", "2", "3"}) {
@@ -802,7 +802,7 @@ TEST(SweepCli, CtrlCExits130AndLeavesNoOutputFile) {
     EXPECT_NE(entry.path().filename().string().rfind(".out.csv", 0), 0u) << entry.path();
   }
   const std::string message = test::read_file(err);
-  EXPECT_NE(message.find("interrupted after "), std::string::npos) << message;
+  EXPECT_NE(message.find("interrupted (SIGINT) after "), std::string::npos) << message;
   EXPECT_NE(message.find(" of 100000000 poses"), std::string::npos) << message;
   fs::remove_all(dir);
 }
