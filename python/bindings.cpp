@@ -1185,6 +1185,13 @@ py::object ik(const Chain& chain, py::handle poses, py::handle q_seed, bool posi
               double orientation_tolerance, double time_budget, int max_attempts, int max_iterations, std::uint64_t seed,
               int threads) {
   if (threads < 0) value_error("threads: must be >= 0 (0: the machine's cores)");
+  if (threads > 0) {
+    try {
+      (void)check_threads(threads, "threads:");  // the one budget of every front end
+    } catch (const std::invalid_argument& e) {
+      value_error(e.what());
+    }
+  }
   const IkOptions options = ik_options(position_only, position_tolerance, orientation_tolerance, time_budget,
                                        max_attempts, max_iterations, seed);
   bool single = false;

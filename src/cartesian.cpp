@@ -1,6 +1,7 @@
 // cartesian.cpp — Cartesian poses as text and CSV, and batches of IK solves (see
 // cartesian.hpp). Room: ik; reads ik, number, input.
 #include "ftforce/cartesian.hpp"
+#include "ftforce/threads.hpp"
 
 #include "ftforce/input.hpp"
 #include "ftforce/number.hpp"
@@ -170,9 +171,10 @@ std::vector<IkResult> solve_all(const Chain& chain, const IkOptions& options, co
   int workers = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
   workers = std::clamp(workers, 1, static_cast<int>(std::max<std::size_t>(1, targets.size())));
   std::atomic<std::size_t> next{0};
+  std::atomic<bool> abandon{false};  // set when a worker cannot start: the started ones return
   const auto work = [&] {
     IkSolver ik = prototype;
-    while (true) {
+    while (!abandon.load(std::memory_order_relaxed)) {
       const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
       if (k >= targets.size()) return;
       IkResult& r = results[k];
@@ -187,13 +189,11 @@ std::vector<IkResult> solve_all(const Chain& chain, const IkOptions& options, co
       }
     }
   };
-  if (workers == 1) {
-    work();
-    return results;
-  }
+  // The project's one way to start workers (ftforce/threads.hpp): a thread the system will not
+  // give is a ThreadStartError, never std::terminate, and workers take no signals.
   std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(workers));
-  for (int w = 0; w < workers; ++w) pool.emplace_back(work);
+  start_workers(pool, workers - 1, [&](int) { work(); }, [&] { abandon = true; });
+  work();
   for (std::thread& t : pool) t.join();
   return results;
 }

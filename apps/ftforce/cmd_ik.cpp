@@ -18,6 +18,7 @@
 // misses are named on stderr, exit 3. Bad input: one line on stderr, exit 2 (main).
 #include "cli_common.hpp"
 
+#include "ftforce/threads.hpp"
 #include "ftforce/cartesian.hpp"
 #include "ftforce/ik.hpp"
 #include "ftforce/number.hpp"
@@ -244,6 +245,13 @@ int run_ik(const IkCliOptions& o) {
   if (o.attempts < 0) throw UsageError("--attempts must be >= 0");
   if (time_budget == 0.0 && o.attempts == 0) throw UsageError("--time-budget 0 needs --attempts N (N >= 1)");
   if (o.threads < 0) throw UsageError("--threads must be >= 1");
+  if (o.threads > 0) {
+    try {
+      (void)check_threads(o.threads, "--threads");  // the one budget of every front end
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
   Job job{with_tool_option(resolve_robot(o.robot), o.tool, o.degrees), {}, {}, {}, {}};
   job.options.mode = o.position_only ? IkMode::Position : IkMode::Pose;
   job.options.position_tolerance = tolerance;
