@@ -7,23 +7,27 @@
 #include <string>
 #include <vector>
 
+// Hidden from libftforce.so's exports (cmake/ftforce.map exports all of namespace ftforce):
+// private helpers are no part of the API (tests/consumer.cmake checks for ftforce::detail).
+#define FTFORCE_PRIVATE __attribute__((visibility("hidden")))
+
 namespace ftforce::detail {
 
 /// Edit distance (optimal string alignment: insertions, deletions, substitutions and
 /// transpositions of neighbours count 1), case-insensitive.
-[[nodiscard]] std::size_t edit_distance(const std::string& a, const std::string& b);
+[[nodiscard]] FTFORCE_PRIVATE std::size_t edit_distance(const std::string& a, const std::string& b);
 
 /// The closest candidate when it is close enough to be a plausible typo of `word` (one edit
 /// for short words, a third of the length for long ones; or a word that begins with a
 /// candidate, or the start of one: "degrees" for "deg"), else empty. Ties go to the first
 /// candidate. Words longer than kEchoLimit are no typo (and would take seconds).
-[[nodiscard]] std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
+[[nodiscard]] FTFORCE_PRIVATE std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
 
 /// `items` joined by `separator`.
-[[nodiscard]] std::string join(const std::vector<std::string>& items, const std::string& separator = ", ");
+[[nodiscard]] FTFORCE_PRIVATE std::string join(const std::vector<std::string>& items, const std::string& separator = ", ");
 
 /// "(did you mean 'x'?)" when a candidate is near, else "(<list_label>: a, b, c)".
-[[nodiscard]] std::string choices_hint(const std::string& word, const std::vector<std::string>& candidates,
+[[nodiscard]] FTFORCE_PRIVATE std::string choices_hint(const std::string& word, const std::vector<std::string>& candidates,
                                        const std::string& list_label = "one of");
 
 }  // namespace ftforce::detail
