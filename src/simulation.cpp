@@ -123,6 +123,15 @@ FaultControllerSettings controller_settings(const Settings& s) {
   return c;
 }
 
+// `ftforce solve`'s reason (which component or joint is beyond its limit) when the static
+// solve at the start has no answer.
+void throw_unless_answered(const Solver& paper, const Cooperation& state, Status status, const Settings& s) {
+  if (static_cast<int>(status) < 0) {
+    throw SimulationError("simulation: the static solve at the start fails: " +
+                          report::explain(paper, state, status, &s.fault.joints, s.strategy));
+  }
+}
+
 // What the static model predicts for this fault, beside the run: `ftforce solve`'s numbers
 // (the paper's Solver on the scenario's chain at the start) and the controller's own answer
 // at the start. `simulated` is the chain MuJoCo runs (its inertials give G).
@@ -134,10 +143,7 @@ TaskVector static_model(const Chain& chain, const Chain& simulated, const ForceT
   Solver paper(chain, task, options);
   Result paper_result;
   const Status paper_status = paper.solve(state, s.fault.joints, s.strategy, paper_result);
-  if (static_cast<int>(paper_status) < 0) {
-    throw SimulationError("simulation: the static solve at the start fails: " +
-                          report::explain(paper, state, paper_status, &s.fault.joints, s.strategy));
-  }
+  throw_unless_answered(paper, state, paper_status, s);
   report::Report diagnosis = report::make_report(paper, state, chain.name());
   report::FaultReport fault;
   fault.faults = s.fault.joints;
@@ -301,6 +307,10 @@ Outcome simulate(const Chain& input_chain, const ForceTask& task, const Cooperat
   try {
     built.emplace(chain, task, options, state, controller_settings(s));
   } catch (const std::invalid_argument& e) {
+    // The controller names only the status; the static solve says why, as `ftforce solve` does.
+    Solver paper(input_chain, task, options);
+    Result paper_result;
+    throw_unless_answered(paper, state, paper.solve(state, s.fault.joints, s.strategy, paper_result), s);
     throw SimulationError(std::string("simulation: ") + e.what());
   }
   FaultController& controller = *built;
