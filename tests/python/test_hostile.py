@@ -46,7 +46,7 @@ CHAIN_PROPERTIES = ["name", "description", "dof", "joint_names", "joint_types", 
 @pytest.mark.parametrize("chain", [ftforce.robot(n) for n in ftforce.robot_names()] + [
     ftforce.robot("panda").with_tool(np.array([[0, -1, 0, 0.1], [1, 0, 0, 0], [0, 0, 1, 0.2], [0, 0, 0, 1.0]]))
     .with_gravity([0.5, 0, -9.7]),
-    ftforce.dh([{"a": 0.4, "type": "prismatic", "theta": 0.3, "q_min": 0, "q_max": 1, "torque_limit": 50},
+    ftforce.dh([{"a": 0.4, "alpha": 0.0, "type": "prismatic", "theta": 0.3, "q_min": 0, "q_max": 1, "torque_limit": 50},
                 [0.3, 0.1, 0.2, 0.05]], convention="modified", name="mixed")],
     ids=lambda c: c.name)
 def test_chain_pickles_and_copies_to_the_same_model(chain):
