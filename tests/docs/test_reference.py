@@ -77,8 +77,16 @@ def _observed(kind: str, tmp) -> tuple[dict[str, set[str]], list[str]]:
         add(["paper", "--format", "json"])
         add(["paper", "--format", "json", "--prefer", "human"])
     elif kind in ("simulate", "simulate-series"):
-        for scenario in sorted(SCENARIOS.glob("simulate_*.yaml")):
-            args = ["simulate", str(scenario.relative_to(SOURCE_DIR)), "--format", "json"]
+        # the examples, and a weighted wrench task (the moment and weighted keys, a weld hold)
+        wrench = tmp / "simulate_wrench.yaml"
+        text = (SCENARIOS / "panda_wrench.yaml").read_text()
+        anchor = "  joints: [1, 2, 3, 4, 5, 6, 7]\n"
+        assert anchor in text, "panda_wrench.yaml changed: update this test's weighted variant"
+        wrench.write_text(text.replace(anchor, anchor + "  weights: [1, 1, 1, 10, 10, 10]\n") +
+                          "simulation:\n  duration: 1.0\n  fault: {joints: [4], at: 0.5}\n")
+        for scenario in sorted(SCENARIOS.glob("simulate_*.yaml")) + [wrench]:
+            shown = scenario.relative_to(SOURCE_DIR) if scenario.is_relative_to(SOURCE_DIR) else scenario
+            args = ["simulate", str(shown), "--format", "json"]
             runs.append(args)
             document = reference.run_json(CLI, args, SOURCE_DIR)
             if kind == "simulate":
