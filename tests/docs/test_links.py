@@ -1,7 +1,7 @@
 """tests/docs (room: docs): the links and pictures of README.md and docs/*.md.
 
 Every relative link names a file of the tree and, after `#`, an anchor that file's headings
-make (GitHub's rule: lower case, punctuation but `-` and `_` dropped, spaces as `-`, a repeated
+(or an explicit `<a id="...">` line) make (GitHub's rule: lower case, punctuation but `-` and `_` dropped, spaces as `-`, a repeated
 heading `-1`, `-2`, ...); every picture is drawn by a script of the Makefile's GALLERY, so
 `make gallery` redraws it (issue 27, and row 7: a link to an anchor that did not exist).
 """
@@ -50,6 +50,11 @@ def anchors(path: Path) -> set[str]:
             n = seen.get(base, 0)
             out.add(base if n == 0 else f"{base}-{n}")
             seen[base] = n + 1
+        # An explicit anchor, `<a id="name"></a>` on a line of its own (GitHub keeps it as
+        # user-content-name and follows #name to it), for a name no heading makes.
+        explicit = re.match(r'^\s*<a id="([^"]+)"></a>\s*$', line)
+        if explicit and not fence:
+            out.add(explicit.group(1))
     return out
 
 
