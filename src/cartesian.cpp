@@ -5,6 +5,7 @@
 
 #include "ftforce/input.hpp"
 #include "ftforce/number.hpp"
+#include "csv_fields.hpp"
 #include "text.hpp"
 
 #include <algorithm>
@@ -18,33 +19,9 @@ namespace {
 
 [[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
 
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
-}
-
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t at = text.find(separator, start);
-    parts.push_back(text.substr(start, at == std::string::npos ? std::string::npos : at - start));
-    if (at == std::string::npos) return parts;
-    start = at + 1;
-  }
-}
-
-// A finite number by the project's one reader, or "<where> '<token>' <problem>".
-double finite_number(const std::string& raw, const std::string& where) {
-  const std::string token = trim(raw);
-  if (token.empty()) bad(where + " is empty");
-  const NumberText read = read_number(token);
-  if (!read.ok) bad(where + " " + detail::in_quotes(token) + " " + read.problem);
-  if (!std::isfinite(read.value)) bad(where + " " + detail::in_quotes(token) + " is not a finite number");
-  return read.value;
-}
+using detail::split_fields;
+using detail::trim_field;
+using detail::finite_field;
 
 const char* const kNames[] = {"x", "y", "z", "qx", "qy", "qz", "qw"};
 
@@ -72,14 +49,14 @@ Transform pose(const Eigen::Vector3d& position, const Eigen::Quaterniond& orient
 Transform parse_pose(const std::string& text, bool position_only, const std::string& option) {
   const std::size_t width = position_only ? 3 : 7;
   const std::string expected = position_only ? "x,y,z" : "x,y,z,qx,qy,qz,qw";
-  if (trim(text).empty()) bad(option + " is empty; give " + expected);
-  const std::vector<std::string> cells = split(text, ',');
+  if (trim_field(text).empty()) bad(option + " is empty; give " + expected);
+  const std::vector<std::string> cells = split_fields(text, ',');
   if (cells.size() != width) {
     bad(option + " has " + std::to_string(cells.size()) + (cells.size() == 1 ? " value" : " values") + "; give " +
         expected + (position_only ? " (--position-only)" : " (or x,y,z with --position-only)"));
   }
   double v[7] = {0, 0, 0, 0, 0, 0, 1};
-  for (std::size_t i = 0; i < width; ++i) v[i] = finite_number(cells[i], option + " " + kNames[i]);
+  for (std::size_t i = 0; i < width; ++i) v[i] = finite_field(cells[i], option + " " + kNames[i]);
   const Eigen::Quaterniond q =
       position_only ? Eigen::Quaterniond::Identity() : unit_quaternion(v[3], v[4], v[5], v[6], option + " qx,qy,qz,qw");
   return pose(Eigen::Vector3d(v[0], v[1], v[2]), q);
@@ -95,12 +72,12 @@ PoseRows parse_pose_csv(std::istream& in, const std::string& name, const PoseCsv
   while (std::getline(in, line)) {
     ++line_number;
     const std::string where = shown + ":" + std::to_string(line_number);
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> cells = split(line, ',');
+    if (trim_field(line).empty()) continue;
+    const std::vector<std::string> cells = split_fields(line, ',');
     if (!header) {
       std::string got;
-      for (std::size_t i = 0; i < cells.size(); ++i) got += (i ? "," : "") + trim(cells[i]);
-      rows.has_t = !cells.empty() && trim(cells[0]) == "t";
+      for (std::size_t i = 0; i < cells.size(); ++i) got += (i ? "," : "") + trim_field(cells[i]);
+      rows.has_t = !cells.empty() && trim_field(cells[0]) == "t";
       const std::string lead = rows.has_t ? "t," : "";
       if (got == lead + "x,y,z,qx,qy,qz,qw") {
         rows.has_orientation = true;
@@ -126,10 +103,10 @@ PoseRows parse_pose_csv(std::istream& in, const std::string& name, const PoseCsv
       bad(where + ": " + std::to_string(cells.size()) + " values, the header has " + std::to_string(width));
     }
     std::size_t c = 0;
-    if (rows.has_t) rows.t.push_back(finite_number(cells[c++], where + ": t"));
+    if (rows.has_t) rows.t.push_back(finite_field(cells[c++], where + ": t"));
     double v[7] = {0, 0, 0, 0, 0, 0, 1};
     const std::size_t values = rows.has_orientation ? 7 : 3;
-    for (std::size_t i = 0; i < values; ++i) v[i] = finite_number(cells[c++], where + ": " + kNames[i]);
+    for (std::size_t i = 0; i < values; ++i) v[i] = finite_field(cells[c++], where + ": " + kNames[i]);
     const Eigen::Quaterniond q = rows.has_orientation ? unit_quaternion(v[3], v[4], v[5], v[6], where + ": qx,qy,qz,qw")
                                                       : Eigen::Quaterniond::Identity();
     rows.poses.push_back(pose(Eigen::Vector3d(v[0], v[1], v[2]), q));

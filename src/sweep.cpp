@@ -10,6 +10,7 @@
 #include "ftforce/report.hpp"
 #include "ftforce/solver.hpp"
 
+#include "csv_fields.hpp"
 #include "text.hpp"
 
 #include <algorithm>
@@ -27,37 +28,13 @@ namespace {
 
 [[noreturn]] void bad(const std::string& message) { throw std::invalid_argument(message); }
 
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
-}
-
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t at = text.find(separator, start);
-    parts.push_back(text.substr(start, at == std::string::npos ? std::string::npos : at - start));
-    if (at == std::string::npos) return parts;
-    start = at + 1;
-  }
-}
-
-// A finite number (the scenario files' reader, ftforce/number.hpp), or "<where> '<token>' <problem>".
-double parse_number(const std::string& raw, const std::string& where) {
-  const std::string token = trim(raw);
-  if (token.empty()) bad(where + " is empty");
-  const NumberText read = read_number(token);
-  if (!read.ok) bad(where + " " + detail::in_quotes(token) + " " + read.problem);
-  if (!std::isfinite(read.value)) bad(where + " " + detail::in_quotes(token) + " is not a finite number");
-  return read.value;
-}
+using detail::split_fields;
+using detail::trim_field;
+using detail::finite_field;
 
 // A whole number in [lo, hi] (up to 2^64 - 1, beyond a double's exact integers: its own reader).
 std::uint64_t parse_whole(const std::string& raw, const std::string& where, std::uint64_t lo, std::uint64_t hi) {
-  const std::string token = trim(raw);
+  const std::string token = trim_field(raw);
   std::uint64_t value = 0;
   const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
   if (token.empty() || ec != std::errc() || ptr != token.data() + token.size() || value < lo || value > hi) {
@@ -104,10 +81,10 @@ bool cartesian_header(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> cells = split(line, ',');
-    const std::size_t first = !cells.empty() && trim(cells[0]) == "t" ? 1 : 0;
-    return cells.size() > first && trim(cells[first]) == "x";
+    if (trim_field(line).empty()) continue;
+    const std::vector<std::string> cells = split_fields(line, ',');
+    const std::size_t first = !cells.empty() && trim_field(cells[0]) == "t" ? 1 : 0;
+    return cells.size() > first && trim_field(cells[first]) == "x";
   }
   return false;
 }
@@ -138,15 +115,15 @@ void check_spec(const PoseSpec& spec) {
 
 std::vector<analysis::GridAxis> parse_grid(const std::string& text, const Chain& chain) {
   std::vector<analysis::GridAxis> axes;
-  const std::vector<std::string> entries = split(text, ',');
+  const std::vector<std::string> entries = split_fields(text, ',');
   for (std::size_t e = 0; e < entries.size(); ++e) {
     const std::string where = "--grid entry " + std::to_string(e + 1);
-    const std::vector<std::string> fields = split(trim(entries[e]), ':');
-    if (fields.size() != 4) bad(where + " " + detail::in_quotes(trim(entries[e])) + " is not J:FROM:TO:COUNT");
+    const std::vector<std::string> fields = split_fields(trim_field(entries[e]), ':');
+    if (fields.size() != 4) bad(where + " " + detail::in_quotes(trim_field(entries[e])) + " is not J:FROM:TO:COUNT");
     analysis::GridAxis axis;
     axis.joint = static_cast<int>(parse_whole(fields[0], where + " joint", 1, static_cast<std::uint64_t>(chain.dof()))) - 1;
-    axis.from = parse_number(fields[1], where + " FROM");
-    axis.to = parse_number(fields[2], where + " TO");
+    axis.from = finite_field(fields[1], where + " FROM");
+    axis.to = finite_field(fields[2], where + " TO");
     axis.count = static_cast<int>(parse_whole(fields[3], where + " COUNT", 1, 1000000000));
     axes.push_back(axis);
   }
@@ -170,11 +147,11 @@ PathRows parse_path(std::istream& in, const std::string& name, int dof) {
     // A UTF-8 byte order mark (what some spreadsheets write first) is not part of the header.
     if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     const std::string where = "--path " + shown + ":" + std::to_string(line_number);
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> cells = split(line, ',');
+    if (trim_field(line).empty()) continue;
+    const std::vector<std::string> cells = split_fields(line, ',');
     if (!header) {
       std::vector<std::string> names;
-      for (const std::string& c : cells) names.push_back(trim(c));
+      for (const std::string& c : cells) names.push_back(trim_field(c));
       rows.has_t = !names.empty() && names[0] == "t";
       std::vector<std::string> expected;
       if (rows.has_t) expected.emplace_back("t");
@@ -213,7 +190,7 @@ PathRows parse_path(std::istream& in, const std::string& name, int dof) {
     std::vector<double> q;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const std::string column = rows.has_t && i == 0 ? "t" : q_name(static_cast<int>(i) + (rows.has_t ? 0 : 1));
-      const double v = parse_number(cells[i], where + ": " + column);
+      const double v = finite_field(cells[i], where + ": " + column);
       if (rows.has_t && i == 0) {
         rows.t.push_back(v);
       } else {
@@ -270,19 +247,19 @@ Plan::Plan(const Scenario& scenario, const PoseSpec& spec, bool per_fault)
     cartesian_ = true;
     std::uint64_t total = 1;
     std::vector<int> seen;
-    const std::vector<std::string> entries = split(spec.cartesian_grid, ',');
+    const std::vector<std::string> entries = split_fields(spec.cartesian_grid, ',');
     for (std::size_t e = 0; e < entries.size(); ++e) {
       const std::string where = "--cartesian-grid entry " + std::to_string(e + 1);
-      const std::vector<std::string> fields = split(trim(entries[e]), ':');
-      if (fields.size() != 4) bad(where + " " + detail::in_quotes(trim(entries[e])) + " is not AXIS:FROM:TO:COUNT (AXIS x, y or z)");
-      const std::string name = trim(fields[0]);
+      const std::vector<std::string> fields = split_fields(trim_field(entries[e]), ':');
+      if (fields.size() != 4) bad(where + " " + detail::in_quotes(trim_field(entries[e])) + " is not AXIS:FROM:TO:COUNT (AXIS x, y or z)");
+      const std::string name = trim_field(fields[0]);
       if (name != "x" && name != "y" && name != "z") bad(where + ": the axis " + detail::in_quotes(name) + " is not x, y or z");
       analysis::GridAxis axis;
       axis.joint = name[0] - 'x';
       if (std::find(seen.begin(), seen.end(), axis.joint) != seen.end()) bad(where + ": the axis " + name + " is given twice");
       seen.push_back(axis.joint);
-      axis.from = parse_number(fields[1], where + " FROM");
-      axis.to = parse_number(fields[2], where + " TO");
+      axis.from = finite_field(fields[1], where + " FROM");
+      axis.to = finite_field(fields[2], where + " TO");
       axis.count = static_cast<int>(parse_whole(fields[3], where + " COUNT", 1, kMaxCartesianGrid));
       total *= static_cast<std::uint64_t>(axis.count);
       if (total > kMaxCartesianGrid) {
@@ -465,8 +442,8 @@ void Plan::solve_cartesian(const std::string& max_step) {
   const Chain& chain = s.chain;
   const int n = chain.dof();
   const double unit = s.angle_unit == AngleUnit::Degree ? std::numbers::pi / 180.0 : 1.0;
-  max_step_ = max_step.empty() ? 10.0 * std::numbers::pi / 180.0 / unit : parse_number(max_step, "--max-step");
-  if (!(max_step_ > 0.0)) bad("--max-step " + detail::in_quotes(trim(max_step)) + " must be > 0");
+  max_step_ = max_step.empty() ? 10.0 * std::numbers::pi / 180.0 / unit : finite_field(max_step, "--max-step");
+  if (!(max_step_ > 0.0)) bad("--max-step " + detail::in_quotes(trim_field(max_step)) + " must be > 0");
   // Absent orientation columns: the scenario's TCP orientation (of its q, or of its pose).
   const Eigen::Quaterniond scenario_orientation(tool_pose(chain, s.state.q).linear());
   std::vector<Transform> targets;
