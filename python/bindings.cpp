@@ -55,6 +55,27 @@ py::object status_object(Status status) { return status_type(static_cast<int>(st
 
 [[noreturn]] void value_error(const std::string& message) { throw py::value_error(message); }
 
+// Ctrl-C in a long call: the calling thread looks at Python's pending signals at most once a
+// `period` (taking the GIL for it); one that is pending sets `stop` for the workers and
+// `interrupted`, and the caller raises the KeyboardInterrupt PyErr_CheckSignals set.
+struct SignalPoll {
+  explicit SignalPoll(std::chrono::milliseconds period) : period(period) {}
+  void operator()() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < period) return;
+    last = now;
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      stop.store(true);
+    }
+  }
+  std::chrono::milliseconds period;
+  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+  std::atomic<bool> stop{false};
+  bool interrupted = false;
+};
+
 std::string shape_text(const std::vector<py::ssize_t>& shape) {
   std::ostringstream out;
   out << "(";
@@ -576,19 +597,9 @@ py::dict solve_batch(const Solver& solver, py::object q, py::object manipulator_
   std::vector<Solver> solvers(static_cast<std::size_t>(workers), solver);
   // Ctrl-C: the calling thread looks at Python's pending signals every 50 ms (with the GIL)
   // and stops every worker within a row.
-  std::atomic<bool> stop{false};
-  bool interrupted = false;
-  auto last_check = std::chrono::steady_clock::now();
-  const auto poll_signals = [&] {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_check < std::chrono::milliseconds(50)) return;
-    last_check = now;
-    py::gil_scoped_acquire acquire;
-    if (PyErr_CheckSignals() != 0) {
-      interrupted = true;
-      stop.store(true);
-    }
-  };
+  SignalPoll poll_signals(std::chrono::milliseconds(50));
+  std::atomic<bool>& stop = poll_signals.stop;
+  const bool& interrupted = poll_signals.interrupted;
   // Rows [rows * w / workers, rows * (w + 1) / workers) for worker w: the same rows per Solver
   // copy for a given thread count, whatever the timing.
   auto work = [&](int w, bool calling_thread) {
@@ -1023,23 +1034,13 @@ std::string sweep_text(const Scenario& scenario, const std::string& grid, const 
   if (format != "csv" && format != "json") value_error("format: '" + format + "' is not one of: csv, json");
   const sweep::Plan plan(scenario, pose_spec(grid, samples, seed, path, path_text, cartesian_grid, max_step), per_fault);
   const std::size_t end = end_object.is_none() ? plan.size() : end_object.cast<std::size_t>();
-  std::atomic<bool> stop{false};
-  bool interrupted = false;
-  auto last = std::chrono::steady_clock::now();
+  SignalPoll poll_signals(std::chrono::milliseconds(100));
+  const bool& interrupted = poll_signals.interrupted;
   analysis::SweepOptions options;
   options.threads = threads;
-  options.stop = &stop;
+  options.stop = &poll_signals.stop;
   options.policy.strict = strict;
-  options.progress = [&](std::size_t, std::size_t) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last < std::chrono::milliseconds(100)) return;
-    last = now;
-    py::gil_scoped_acquire acquire;
-    if (PyErr_CheckSignals() != 0) {
-      interrupted = true;
-      stop.store(true);
-    }
-  };
+  options.progress = [&](std::size_t, std::size_t) { poll_signals(); };
   std::string text;
   std::vector<std::string> warnings;
   {
