@@ -525,7 +525,8 @@ TEST(HostileMessages, PathHeadersAndCellsAreCutAndEscaped) {
   const ftforce::test::CliRun esc = run_cli({"sweep", kCase2, "--path", (dir / "esc.csv").string()});
   EXPECT_EQ(esc.err.find('\x1b'), std::string::npos);
   EXPECT_EQ(esc.err.find('\x07'), std::string::npos);
-  write(dir / "nul.csv", std::string("q1,q2,q3,q4,q5,q6\n1,2,ab\0cd,4,5,6\n", 36));
+  static constexpr char kNulCell[] = "q1,q2,q3,q4,q5,q6\n1,2,ab\0cd,4,5,6\n";
+  write(dir / "nul.csv", std::string(kNulCell, sizeof kNulCell - 1));  // the NUL kept, not the terminator
   expect_cli_error({"sweep", kCase2, "--path", (dir / "nul.csv").string()}, {"q3 'ab\\x00cd' is not a number"});
   // A cell of 200 escapes shows at most 80 characters of them.
   std::string escapes;
