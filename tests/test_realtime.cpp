@@ -148,7 +148,7 @@ TEST(RealTime, NoHeapAllocationAcrossOneHundredThousandSolves) {
   setups.push_back(make_setup(robots::planar3(), ForceTask{}, {}, rng, per_setup));  // rank-deficient P
   setups.push_back(make_setup(robots::ur5e(), task(forces, {}, Frame::Tool), prefer_human, rng, per_setup));
   auto result = std::make_unique<Result>();
-  std::array<int, 6> statuses{};  // by Status + 3
+  std::array<int, 8> statuses{};  // by Status + 4: ForceUnreachable (-4) .. OverTorqueLimit (3)
   for (SolveSetup& s : setups) s.solver->set_state(s.states[0]);
 
   // The counter must see ordinary allocations, or zero would prove nothing.
@@ -178,7 +178,7 @@ TEST(RealTime, NoHeapAllocationAcrossOneHundredThousandSolves) {
         if (job.set_state) s.solver->set_state(state);
         status = s.solver->solve(job.faults, job.strategy, *result);
       }
-      ++statuses[static_cast<std::size_t>(static_cast<int>(status) + 3)];
+      ++statuses[static_cast<std::size_t>(static_cast<int>(status) + 4)];
       ++solves;
     }
   }
@@ -194,10 +194,10 @@ TEST(RealTime, NoHeapAllocationAcrossOneHundredThousandSolves) {
   EXPECT_EQ(solves, 100000);
   EXPECT_EQ(heap_calls, 0) << "heap allocations on the solve path";
   // Real work was done: answers of every kind, errors too.
-  EXPECT_GT(statuses[3], 10000);  // ok
-  EXPECT_GT(statuses[4], 10000);  // degraded
-  EXPECT_GT(statuses[2], 100);    // invalid input
-  EXPECT_GT(statuses[1], 0);      // infeasible before fault (tight limits)
+  EXPECT_GT(statuses[4], 10000);  // ok
+  EXPECT_GT(statuses[5], 10000);  // degraded
+  EXPECT_GT(statuses[3], 100);    // invalid input
+  EXPECT_GT(statuses[2], 0);      // infeasible before fault (tight limits)
 #ifdef EIGEN_RUNTIME_NO_MALLOC
   // FTFORCE_EIGEN_NO_MALLOC: the Solver turned Eigen's guard off and restored it.
   EXPECT_TRUE(Eigen::internal::is_malloc_allowed());
