@@ -136,6 +136,9 @@ IkSolver::IkSolver(Chain chain, const IkOptions& options) : chain_(std::move(cha
   normal_.setZero(n_, n_);
   damped_.setZero(n_, n_);
   jacobian_.setZero(6, n_);
+  // Factorised once here: Eigen's LLT leaves its info unset until compute(), and a solver
+  // copied before its first solve (one per sweep thread) would copy that indeterminate value.
+  llt_.compute(Square::Identity(n_, n_));
 }
 
 double IkSolver::uniform() noexcept {
