@@ -29,6 +29,8 @@
 // near-singular poses.
 #include "ftforce/solver.hpp"
 
+#include "workers_alive.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -54,12 +56,20 @@ constexpr double kFastConditionLu = 1e8;
 constexpr double kWarmReach = 100.0;
 constexpr double kWarmSlack = 1e-12;
 
-// Eigen's heap guard around the solve path (FTFORCE_EIGEN_NO_MALLOC builds only).
+// Eigen's heap guard around the solve path (FTFORCE_EIGEN_NO_MALLOC builds only). Eigen keeps
+// one flag for the whole process, so the guard is set only while no worker thread runs: with
+// workers, one thread's restore would undo another's guard, or trip a thread that allocates
+// in its set-up (the flag left false after a parallel sweep, an assertion in the next test).
 struct NoMallocScope {
 #ifdef FTFORCE_EIGEN_NO_MALLOC
+  bool active = workers_alive() == 0;
   bool previous = Eigen::internal::is_malloc_allowed();
-  NoMallocScope() noexcept { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMallocScope() { Eigen::internal::set_is_malloc_allowed(previous); }
+  NoMallocScope() noexcept {
+    if (active) Eigen::internal::set_is_malloc_allowed(false);
+  }
+  ~NoMallocScope() {
+    if (active) Eigen::internal::set_is_malloc_allowed(previous);
+  }
 #endif
   NoMallocScope(const NoMallocScope&) = delete;
   NoMallocScope& operator=(const NoMallocScope&) = delete;

@@ -9,7 +9,9 @@
 
 // Hidden from libftforce.so's exports (cmake/ftforce.map exports all of namespace ftforce):
 // private helpers are no part of the API (tests/consumer.cmake checks for ftforce::detail).
+#ifndef FTFORCE_PRIVATE
 #define FTFORCE_PRIVATE __attribute__((visibility("hidden")))
+#endif
 
 namespace ftforce::detail {
 

@@ -1,16 +1,21 @@
 // threads.cpp — the thread budget and the start of worker threads (see ftforce/threads.hpp).
 #include "ftforce/threads.hpp"
 
+#include "workers_alive.hpp"
+
 #include <pthread.h>
 #include <signal.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <new>
 #include <system_error>
 
 namespace ftforce {
 namespace {
+
+std::atomic<int> g_workers_alive{0};  // threads of start_workers whose body has not returned
 
 // Blocks the asynchronous signals a program handles (INT, TERM, HUP, QUIT) in this thread
 // while it lives; threads started meanwhile inherit the mask.
@@ -55,7 +60,20 @@ void start_workers(std::vector<std::thread>& workers, int count, const std::func
     const SignalsBlocked blocked;
     try {
       workers.reserve(workers.size() + static_cast<std::size_t>(std::max(count, 0)));
-      for (; index <= count; ++index) workers.emplace_back(body, index);
+      for (; index <= count; ++index) {
+        g_workers_alive.fetch_add(1);
+        try {
+          workers.emplace_back([body, index] {
+            struct Leave {
+              ~Leave() { g_workers_alive.fetch_sub(1); }
+            } leave;
+            body(index);
+          });
+        } catch (...) {
+          g_workers_alive.fetch_sub(1);
+          throw;
+        }
+      }
     } catch (const std::system_error& e) {
       problem = std::strerror(e.code().value());
     } catch (const std::bad_alloc&) {
@@ -71,5 +89,7 @@ void start_workers(std::vector<std::thread>& workers, int count, const std::func
   throw ThreadStartError("cannot start more than " + std::to_string(index - 1) + " of " + std::to_string(count) +
                          " worker threads: " + problem + " (try fewer threads, or raise the memory or process limits)");
 }
+
+int workers_alive() noexcept { return g_workers_alive.load(); }
 
 }  // namespace ftforce
