@@ -261,6 +261,7 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
     throw std::runtime_error("cannot write '" + path_ + "': it is a directory, not a file name");
   }
   if (exists && !S_ISREG(info.st_mode)) {
+    signals::output_in_place();
     fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY | (S_ISFIFO(info.st_mode) ? O_NONBLOCK : 0));
     if (fd_ < 0 && errno == ENXIO && S_ISFIFO(info.st_mode)) {
       // A FIFO nobody reads yet: opening it waits for a reader, so say what we wait for

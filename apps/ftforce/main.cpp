@@ -150,6 +150,12 @@ int print_and_check(const std::string& text) {
 
 int main(int argc, char** argv) {
   ftforce::cli::signals::install();  // again: the static initialiser did it first
+  for (int i = 1; i < argc; ++i) {  // before parsing: a signal during it knows of the file too
+    const std::string_view arg = argv[i];
+    const bool named = (arg == "--output" && i + 1 < argc && std::string_view(argv[i + 1]) != "-") ||
+                       (arg.starts_with("--output=") && arg != "--output=-");
+    if (named) ftforce::cli::signals::output_requested();
+  }
   try {
     const std::string version = std::string("ftforce ") + ftforce::version() + "\n";
     if (argc >= 2 && std::string(argv[1]) == "--version") {

@@ -18,6 +18,7 @@ std::atomic<bool> g_stop{false};
 std::atomic<bool> g_cooperative{false};
 std::atomic<bool> g_finished{false};
 std::atomic<bool> g_has_temporary{false};
+std::atomic<bool> g_output_requested{false};
 char g_temporary[PATH_MAX + 1];  // open() refuses longer names, so every temporary file fits
 static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
 
@@ -36,7 +37,7 @@ void write_stderr(const char* text) noexcept {
   const bool removed = g_has_temporary.load() && ::unlink(g_temporary) == 0;
   write_stderr("ftforce: ");
   write_stderr(describe(signal));
-  write_stderr(removed ? "; no output file written\n" : "\n");
+  write_stderr(removed || g_output_requested.load() ? "; no output file written\n" : "\n");
   ::_exit(exit_status(signal));
 }
 
@@ -109,6 +110,10 @@ void set_temporary(const std::string& path) noexcept {
 }
 
 void clear_temporary() noexcept { g_has_temporary.store(false); }
+
+void output_requested() noexcept { g_output_requested.store(true); }
+
+void output_in_place() noexcept { g_output_requested.store(false); }
 
 void end_now_if_pending() noexcept {
   if (g_finished.load()) return;

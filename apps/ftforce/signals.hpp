@@ -69,6 +69,12 @@ class Blocked {
 void set_temporary(const std::string& path) noexcept;
 void clear_temporary() noexcept;
 
+/// The command line names an --output file: a signal before it is made says so too ("; no
+/// output file written"), as one after it does (main calls this before parsing).
+void output_requested() noexcept;
+/// The output is a device or FIFO, written in place: an interrupted run may have written to it.
+void output_in_place() noexcept;
+
 /// With the signals Blocked: when one of them is pending, or arrived in a cooperative phase,
 /// ends the program as the handler does (the registered temporary file removed). The commit
 /// of an output file calls it just before its rename: a signal before that point leaves no
