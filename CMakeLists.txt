@@ -105,6 +105,8 @@ set(FTFORCE_CORE_SOURCES
   src/number.cpp
   src/suggest.cpp
   src/analysis.cpp
+  src/optimize.cpp
+  src/optimize_report.cpp
   src/sweep.cpp
   src/threads.cpp
   src/version.cpp
@@ -209,6 +211,7 @@ add_executable(ftforce_cli
   apps/ftforce/cmd_simulate.cpp
   apps/ftforce/signals.cpp
   apps/ftforce/cmd_ik.cpp
+  apps/ftforce/cmd_optimize.cpp
 )
 set_target_properties(ftforce_cli PROPERTIES OUTPUT_NAME ftforce)
 target_link_libraries(ftforce_cli PRIVATE ftforce ftforce_sim CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -64,6 +64,8 @@ void register_sweep(CLI::App& app, CommandRunner& run);
 void register_simulate(CLI::App& app, CommandRunner& run);
 /// `ftforce ik`: inverse kinematics of one pose or a CSV of poses (cmd_ik.cpp).
 void register_ik(CLI::App& app, CommandRunner& run);
+/// `ftforce optimize`: the configuration of a pose whose worst fault hurts least (cmd_optimize.cpp).
+void register_optimize(CLI::App& app, CommandRunner& run);
 
 // --- the robot a subcommand works on --------------------------------------------------------------
 /// Where "the robot" comes from: --robot NAME (a built-in model) or --urdf PATH

@@ -52,6 +52,7 @@ void register_all(CLI::App& app, CommandRunner& run) {
   ftforce::cli::register_paper(app, run);
   ftforce::cli::register_faults(app, run);
   ftforce::cli::register_sweep(app, run);
+  ftforce::cli::register_optimize(app, run);
   ftforce::cli::register_simulate(app, run);
 }
 
