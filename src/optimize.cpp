@@ -36,24 +36,26 @@ class Accumulator {
     }
     m_.worst_final_jump = std::max(m_.worst_final_jump, final_value);
     m_.worst_jump_at_fault = std::max(m_.worst_jump_at_fault, at_fault);
-    sum_ += final_value;
-    ++count_;
+    finals_.push_back(final_value);
   }
   void fail() {
     m_.worst_final_jump = m_.worst_jump_at_fault = kInf;
-    sum_ = kInf;
-    count_ = std::max(count_, 1);
+    finals_.push_back(kInf);
   }
-  [[nodiscard]] Measures result() const {
+  // The mean summed in ascending order: the same bits whatever order the fault sets came in
+  // (a `faults` document has them ranked).
+  [[nodiscard]] Measures result() {
     Measures m = m_;
-    m.mean_final_jump = count_ > 0 ? sum_ / count_ : 0.0;
+    std::sort(finals_.begin(), finals_.end());
+    double sum = 0.0;
+    for (double v : finals_) sum += v;
+    m.mean_final_jump = finals_.empty() ? 0.0 : sum / static_cast<double>(finals_.size());
     return m;
   }
 
  private:
   Measures m_;
-  double sum_ = 0.0;
-  int count_ = 0;
+  std::vector<double> finals_;
 };
 
 bool close(double a, double b) {
@@ -140,9 +142,10 @@ struct Order {
   }
 };
 
-// The free joint that moves most along the self-motion at q: the largest row of a basis of
-// the null space of the kept rows of the Jacobian (restricted to the free joints).
-int parameter_joint(const Chain& chain, const JointVector& q, IkMode mode, const FaultSet& held) {
+// The free joints by how much they move along the self-motion at q, most first: the norms of
+// the rows of a basis of the null space of the kept rows of the Jacobian (free joints only).
+// Joints without range are left out (they cannot parameterise).
+std::vector<int> parameter_joints(const Chain& chain, const JointVector& q, IkMode mode, const FaultSet& held) {
   const Jacobian j = jacobian(chain, Eigen::VectorXd(q), Frame::Base);
   std::vector<int> free;
   for (int i = 0; i < chain.dof(); ++i) {
@@ -156,18 +159,17 @@ int parameter_joint(const Chain& chain, const JointVector& q, IkMode mode, const
   int rank = 0;
   for (Eigen::Index k = 0; k < s.size(); ++k) rank += s[k] > 1e-9 * std::max(1.0, s[0]) ? 1 : 0;
   const Eigen::MatrixXd null = svd.matrixV().rightCols(a.cols() - rank);
-  int best = free.front();
-  double best_norm = -1.0;
+  std::vector<std::pair<double, int>> ranked;
   for (std::size_t c = 0; c < free.size(); ++c) {
     const Joint& joint = chain.joint(free[c]);
-    if (!(joint.q_max > joint.q_min)) continue;  // a joint without range cannot parameterise
+    if (!(joint.q_max > joint.q_min)) continue;
     const double n = null.cols() > 0 ? null.row(static_cast<Eigen::Index>(c)).norm() : 0.0;
-    if (n > best_norm + 1e-12) {
-      best_norm = n;
-      best = free[c];
-    }
+    ranked.emplace_back(-std::round(n * 1e9), free[c]);  // rounded: no order from the last bits
   }
-  return best;
+  std::stable_sort(ranked.begin(), ranked.end());
+  std::vector<int> joints;
+  for (const auto& r : ranked) joints.push_back(r.second);
+  return joints;
 }
 
 // The range a parameter joint is sampled over: its limits, +-pi where it has none.
@@ -177,6 +179,7 @@ void sample_range(const Joint& joint, double& lo, double& hi) {
 }
 
 void check(const Options& o) {
+  if (o.parameters < 1 || o.parameters > kMaxDof) throw std::invalid_argument("optimize: parameters must be 1..kMaxDof");
   if (o.grid < 2 || o.grid > 100000) throw std::invalid_argument("optimize: grid must be 2..100000");
   if (o.branches < 1 || o.branches > 4096) throw std::invalid_argument("optimize: branches must be 1..4096");
   if (o.attempts < 1 || o.attempts > 100000) throw std::invalid_argument("optimize: attempts must be 1..100000");
@@ -240,9 +243,6 @@ Outcome search(const Scenario& scenario, const Options& options) {
     throw std::invalid_argument(
         "manipulator.torque: optimize needs manipulator.force (the torques are J_task^T F at each configuration)");
   }
-  if (std::find(scenario.strategies.begin(), scenario.strategies.end(), options.strategy) == scenario.strategies.end()) {
-    throw std::invalid_argument(std::string("strategies: the scenario does not run ") + to_string(options.strategy));
-  }
   const Chain& chain = scenario.chain;
   const int n = chain.dof();
   Outcome out;
@@ -261,9 +261,9 @@ Outcome search(const Scenario& scenario, const Options& options) {
   Evaluator evaluate(scenario, scenario.faults, options.strategy);
   const Order before{options.objective, given};
 
-  auto add_sample = [&](const JointVector& q, bool refined) -> const Sample& {
+  auto add_sample = [&](const JointVector& q, bool refined) -> Sample& {
     const JointVector copy = nearest_copy(chain, q, given);
-    out.samples.push_back(Sample{copy, evaluate(copy), refined});
+    out.samples.push_back(Sample{copy, evaluate(copy), refined, -1});
     (refined ? out.refinements : out.sampled) += 1;
     return out.samples.back();
   };
@@ -295,20 +295,44 @@ Outcome search(const Scenario& scenario, const Options& options) {
   };
 
   if (redundant) {
-    const int p = parameter_joint(chain, given, out.mode, out.held);
-    out.parameter_joint = p;
-    FaultSet held = out.held;
-    held.add(p);
-    double lo = 0.0, hi = 0.0;
-    sample_range(chain.joint(p), lo, hi);
-    const double step = (hi - lo) / (options.grid - 1);
-    for (int g = 0; g < options.grid; ++g) {
-      JointVector seed = given;
-      seed[p] = g == options.grid - 1 ? hi : lo + step * g;
-      for (const JointVector& q : distinct_answers(seed, held)) add_sample(q, false);
+    std::vector<int> joints = parameter_joints(chain, given, out.mode, out.held);
+    if (joints.size() > static_cast<std::size_t>(options.parameters)) joints.resize(static_cast<std::size_t>(options.parameters));
+    out.samples.front().parameter = joints.front();
+    std::vector<double> steps(static_cast<std::size_t>(n), 0.0), los(static_cast<std::size_t>(n)), his(static_cast<std::size_t>(n));
+    IkResult r;
+    for (int p : joints) {
+      FaultSet held = out.held;
+      held.add(p);
+      double& lo = los[static_cast<std::size_t>(p)];
+      double& hi = his[static_cast<std::size_t>(p)];
+      sample_range(chain.joint(p), lo, hi);
+      const double step = (hi - lo) / (options.grid - 1);
+      steps[static_cast<std::size_t>(p)] = step;
+      // Along the grid: each answer of the previous value continued (one attempt from it, so a
+      // branch is followed), and restarts for the branches not met yet.
+      std::vector<JointVector> previous;
+      for (int g = 0; g < options.grid; ++g) {
+        const double value = g == options.grid - 1 ? hi : lo + step * g;
+        std::vector<JointVector> here;
+        auto keep = [&](const JointVector& q) {
+          for (const JointVector& h : here) {
+            if (same_configuration(chain, h, q)) return;
+          }
+          here.push_back(q);
+          add_sample(q, false).parameter = p;
+        };
+        for (JointVector seed : previous) {
+          seed[p] = value;
+          if (refiner.solve(out.target, seed, held, r) == IkStatus::Ok) keep(r.q);
+        }
+        JointVector seed = given;
+        seed[p] = value;
+        for (const JointVector& q : distinct_answers(seed, held)) keep(q);
+        previous = here;
+      }
     }
-    // Refinement: golden section over the parameter joint, one grid step either side of each
-    // of the best distinct samples, from that sample (the given q is among the candidates).
+    // Refinement: golden section over the joint a sample was found by, one grid step either side
+    // of each of the best distinct samples, from that sample (the given q is among them).
     std::vector<Sample> seeds;
     std::vector<Sample> sorted = out.samples;
     std::stable_sort(sorted.begin(), sorted.end(), before);
@@ -316,18 +340,24 @@ Outcome search(const Scenario& scenario, const Options& options) {
       if (static_cast<int>(seeds.size()) >= options.refine) break;
       if (!std::isfinite(s.measures.value(options.objective))) break;
       bool near = false;
-      for (const Sample& t : seeds) near = near || (t.q - s.q).cwiseAbs().maxCoeff() < 0.5 * step;
+      for (const Sample& t : seeds) near = near || (t.q - s.q).cwiseAbs().maxCoeff() < 1e-2;
       if (!near) seeds.push_back(s);
     }
-    IkResult r;
     for (const Sample& s : seeds) {
+      const int p = s.parameter;
+      FaultSet held = out.held;
+      held.add(p);
       auto at = [&](double value) {
         JointVector seed = s.q;
         seed[p] = value;
         if (refiner.solve(out.target, seed, held, r) != IkStatus::Ok) return kInf;
-        return add_sample(r.q, true).measures.value(options.objective);
+        Sample& added = add_sample(r.q, true);
+        added.parameter = p;
+        return added.measures.value(options.objective);
       };
-      double a = std::max(lo, s.q[p] - step), b = std::min(hi, s.q[p] + step);
+      const double step = steps[static_cast<std::size_t>(p)];
+      double a = std::max(los[static_cast<std::size_t>(p)], s.q[p] - step);
+      double b = std::min(his[static_cast<std::size_t>(p)], s.q[p] + step);
       const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
       double c = b - ratio * (b - a), d = a + ratio * (b - a);
       double fc = options.refine_steps > 0 ? at(c) : kInf, fd = options.refine_steps > 0 ? at(d) : kInf;
@@ -357,7 +387,7 @@ Outcome search(const Scenario& scenario, const Options& options) {
   };
   const Sample best = choose();
   FaultSet branch_held = out.held;
-  if (out.parameter_joint >= 0) branch_held.add(out.parameter_joint);
+  if (best.parameter >= 0) branch_held.add(best.parameter);
   std::vector<JointVector> branch_q = distinct_answers(best.q, branch_held);
   bool has_best = false;
   for (const JointVector& q : branch_q) has_best = has_best || same_configuration(chain, q, best.q);
@@ -374,9 +404,16 @@ Outcome search(const Scenario& scenario, const Options& options) {
   std::stable_sort(branch_q.begin(), branch_q.end(),
                    [&](const JointVector& a, const JointVector& b) { return key(a) < key(b); });
   for (const JointVector& q : branch_q) {
-    out.branches.push_back(same_configuration(chain, q, best.q) ? best : add_sample(q, false));
+    if (same_configuration(chain, q, best.q)) {
+      out.branches.push_back(best);
+    } else {
+      Sample& added = add_sample(q, false);
+      added.parameter = best.parameter;
+      out.branches.push_back(added);
+    }
   }
   out.chosen = choose();
+  out.parameter_joint = out.chosen.parameter;
   for (std::size_t b = 0; b < out.branches.size(); ++b) {
     if (same_configuration(chain, out.branches[b].q, out.chosen.q)) out.chosen_branch = static_cast<int>(b);
   }
@@ -393,6 +430,9 @@ Outcome search(const Scenario& scenario, const Options& options) {
   // The `faults` document at the chosen q, by the library code `ftforce faults` runs.
   Scenario at_chosen = scenario;
   at_chosen.state.q = out.chosen.q;
+  if (std::find(at_chosen.strategies.begin(), at_chosen.strategies.end(), options.strategy) == at_chosen.strategies.end()) {
+    at_chosen.strategies.push_back(options.strategy);  // the strategy judged is in the document
+  }
   out.faults = analysis::run(at_chosen);
   analysis::rank_faults(out.faults);
   return out;

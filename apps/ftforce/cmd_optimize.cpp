@@ -68,11 +68,6 @@ void register_optimize(CLI::App& app, CommandRunner& run) {
     optimize::Options search;
     search.objective = optimize::parse_objective(options->objective);
     search.strategy = *strategy_from_string(options->strategy.c_str());
-    // The strategy judged is run at the chosen q even where the file does not list it.
-    if (std::find(scenario.strategies.begin(), scenario.strategies.end(), search.strategy) ==
-        scenario.strategies.end()) {
-      scenario.strategies.push_back(search.strategy);
-    }
     // The scenario's own refusals (an overflowing state, on_unreachable: error) at the given q.
     (void)run_scenario(scenario, false);
     const optimize::Outcome outcome = optimize::search(scenario, search);

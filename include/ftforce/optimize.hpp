@@ -7,10 +7,12 @@
 // throw std::invalid_argument / ScenarioError.
 //
 // The method (src/optimize.cpp). Sampling: for an arm with r = free joints - equations > 0
-// (a redundant arm), one free joint, the parameter joint (the one that moves most along the
-// self-motion at the given q), is held on a grid over its range and the others solved by IK
+// (a redundant arm), a free joint, the parameter joint (the two that move most along the
+// self-motion at the given q, in turn), is held on a grid over its range and the others solved by IK
 // from the given q and seeded restarts (IkSolver::solve_distinct: several branches per grid
 // value); for r <= 0 (a 6-joint arm at a full pose) the distinct IK answers are the branches.
+// Each grid value also continues the answers of the previous one (one IK attempt from each),
+// so a branch is followed along the grid; a second parameter joint gets its own grid.
 // Each sample is evaluated by the Solver (every fault set by the strategy). Refinement: the
 // best few distinct samples are refined by golden-section search over the parameter joint's
 // value within one grid step either side, re-solving IK from the sample at each value (one
@@ -63,7 +65,10 @@ struct Measures {
 struct Options {
   Objective objective = Objective::WorstFinalJump;
   Strategy strategy = Strategy::Optimal;
-  /// Values of the parameter joint (redundant arms), ends included; >= 2.
+  /// Parameter joints sampled (redundant arms): the free joints that move most along the
+  /// self-motion at the given q, each on its own grid; >= 1.
+  int parameters = 2;
+  /// Values of each parameter joint, ends included; >= 2.
   int grid = 48;
   /// At most this many distinct IK answers per grid value (or branches of a 6-joint arm); >= 1.
   int branches = 8;
@@ -82,6 +87,7 @@ struct Sample {
   JointVector q;       ///< rad, m (library units)
   Measures measures;
   bool refined = false;  ///< found by the refinement, not the sampling
+  int parameter = -1;    ///< the joint held on a grid value when it was found (0-based); -1: none
 };
 
 struct Outcome {
@@ -91,7 +97,7 @@ struct Outcome {
   IkMode mode = IkMode::Pose;                ///< all six components, or the position alone
   FaultSet held;                             ///< joints kept at their values (pose.keep)
   int redundancy = 0;                        ///< free joints minus the equations kept
-  int parameter_joint = -1;                  ///< 0-based; -1 when the arm is not redundant
+  int parameter_joint = -1;                  ///< the chosen sample's parameter joint (0-based); -1: none
   Sample given;                              ///< at the scenario's q
   Sample chosen;
   /// The distinct IK answers with the chosen configuration's parameter joint value (the
@@ -109,8 +115,8 @@ struct Outcome {
 };
 
 /// The search. The scenario must give manipulator.force (the torques are J_task^T F at each
-/// configuration) and its strategies must include options.strategy (else
-/// std::invalid_argument). The pose kept: the scenario's `pose` (position alone when it has no
+/// configuration; else std::invalid_argument). The `faults` document runs the scenario's
+/// strategies, options.strategy added after them where the file does not list it. The pose kept: the scenario's `pose` (position alone when it has no
 /// orientation, pose.keep's joints held), else the TCP pose at its q (all six components).
 [[nodiscard]] Outcome search(const Scenario& scenario, const Options& options = {});
 
