@@ -10,6 +10,7 @@
 #include "ftforce/ik.hpp"
 #include "ftforce/input.hpp"
 #include "ftforce/limits.hpp"
+#include "ftforce/optimize.hpp"
 #include "ftforce/report.hpp"
 #include "ftforce/scenario.hpp"
 #include "ftforce/simulation.hpp"
@@ -976,6 +977,45 @@ py::object fault_table(const Scenario& scenario, py::object up_to, bool strict) 
   return py::module_::import("json").attr("loads")(text);
 }
 
+// `ftforce optimize --format json` as a dict, with the chosen q (library units) beside it.
+py::tuple optimize_scenario(const Scenario& scenario, const std::string& objective, const std::string& strategy,
+                            py::object up_to) {
+  Scenario copy = scenario;
+  if (!up_to.is_none()) {
+    int k = 0;
+    try {
+      if (py::isinstance<py::bool_>(up_to) || py::isinstance<py::float_>(up_to)) throw py::cast_error();
+      k = py::cast<int>(up_to);
+    } catch (py::cast_error&) {
+      value_error("up_to: expected None or a whole number");
+    }
+    try {
+      copy.faults = fault_sets_up_to(copy.task.joints, k);
+    } catch (const std::invalid_argument& e) {
+      value_error(std::string("--up-to: ") + e.what());  // the CLI's message
+    }
+  }
+  optimize::Options options;
+  try {
+    options.objective = optimize::parse_objective(objective);
+  } catch (const std::invalid_argument& e) {
+    value_error("objective: " + detail::in_quotes(objective) + " is " + e.what());
+  }
+  const std::optional<Strategy> judged = strategy_from_string(strategy.c_str());
+  if (!judged) value_error("strategy: " + detail::in_quotes(strategy) + " is not one of: optimal, robot_first, human_first");
+  options.strategy = *judged;
+  std::string text;
+  JointVector q;
+  {
+    py::gil_scoped_release release;
+    (void)analysis::run(copy);  // the scenario's own refusals at the given q, as the CLI's
+    const optimize::Outcome outcome = optimize::search(copy, options);
+    text = optimize::to_json(outcome, copy);
+    q = outcome.chosen.q;
+  }
+  return py::make_tuple(py::module_::import("json").attr("loads")(text), to_numpy(q));
+}
+
 sweep::PoseSpec pose_spec(const std::string& grid, const std::string& samples, const std::string& seed,
                           const std::string& path, py::object path_text, const std::string& cartesian_grid,
                           const std::string& max_step) {
@@ -1785,6 +1825,9 @@ PYBIND11_MODULE(_core, m) {
         "worst first and a `summary`. up_to: every set of 1..K locked task joints instead of the scenario's "
         "fault sets. The scenario's policies apply as in the CLI (on_unreachable: error, or strict=True as "
         "--strict, raises ScenarioError for a force the arm cannot make).");
+  m.def("_optimize", &optimize_scenario, py::arg("scenario"), py::arg("objective") = "worst_final_jump",
+        py::arg("strategy") = "optimal", py::arg("up_to") = py::none(),
+        "(document, q): `ftforce optimize --format json` as a dict and the chosen q (rad, m).");
   m.def("_sweep_plan", &sweep_plan, py::arg("scenario"), py::arg("grid"), py::arg("samples"), py::arg("seed"),
         py::arg("path"), py::arg("path_text"), py::arg("per_fault"), py::arg("cartesian_grid") = "",
         py::arg("max_step") = "",

@@ -36,6 +36,7 @@ from ._core import (  # noqa: F401  (re-exported API)
     Tool,
     dh,
     fault_table as _fault_table,
+    _optimize,
     ik,
     load_scenario as _load_scenario,
     load_urdf as _load_urdf,
@@ -50,7 +51,7 @@ __all__ = [
     "Status", "__version__", "dh", "load_scenario", "load_urdf", "robot", "robot_names",
     "solve_scenario", "fault_table", "sweep", "simulate", "SimulationError", "to_markdown", "to_latex",
     "max_threads",
-    "Tool", "IkSolver", "IkStatus", "ik",
+    "Tool", "IkSolver", "IkStatus", "ik", "optimize",
 ]
 
 
@@ -128,6 +129,26 @@ def fault_table(scenario, up_to=None, strict=False) -> dict:
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     return _fault_table(scenario, up_to, strict=bool(strict))
+
+
+def optimize(scenario, objective="worst_final_jump", strategy="optimal", up_to=None):
+    """The configuration holding the scenario's TCP pose whose faults hurt least (``ftforce optimize``).
+
+    ``scenario`` is a ``Scenario`` or a path. Searches the self-motion of a redundant arm (or the
+    IK branches of a 6-joint arm) within the joint limits for the least ``objective``
+    (``"worst_final_jump"``, ``"worst_jump_at_fault"`` or ``"mean_final_jump"``) over the
+    scenario's fault sets by ``strategy``, then the other jump measure, then the nearest to the
+    scenario's q; an answer over the torque limits counts as no recovery. ``up_to=K``: every set
+    of 1..K locked task joints. Returns ``(document, q)``: the document of ``ftforce optimize
+    --format json`` as a dict (q there in the scenario's angle unit, joints 1-based) and the
+    chosen q as a numpy array in library units (rad, m), made by the same C++ function.
+
+    >>> doc, q = ftforce.optimize("examples/scenarios/panda_wrench.yaml")
+    >>> doc["given"]["objective"], doc["chosen"]["objective"]
+    """
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    return _optimize(scenario, objective=str(objective), strategy=str(strategy), up_to=up_to)
 
 
 def _document_table(document, fmt: str, function: str) -> str:
