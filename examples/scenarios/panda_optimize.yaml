@@ -4,7 +4,8 @@
 # pose so that a locked joint hurts least? `ftforce optimize` searches it (docs/analysis.md,
 # "ftforce optimize"); judged by robot_first, whose answers over the motors' limits count as
 # no recovery.
-# Run: ftforce optimize examples/scenarios/panda_optimize.yaml --strategy robot_first
+# Run: ftforce solve examples/scenarios/panda_optimize.yaml (the given configuration), then
+#      ftforce optimize examples/scenarios/panda_optimize.yaml --strategy robot_first
 robot: panda
 angle_unit: deg
 q: [0, -30, 0, -130, 0, 110, 45]
