@@ -1149,3 +1149,78 @@ def timeline(df, axes=None, *, summary: Optional[dict] = None, title: Optional[s
     if made:
         axes[0, 0].figure.tight_layout()
     return axes
+
+
+_OBJECTIVE_WORDS = {"worst_final_jump": "worst final jump", "worst_jump_at_fault": "worst jump at the fault",
+                    "mean_final_jump": "mean final jump"}
+
+
+@_styled
+def self_motion(document, ax=None, *, title: Optional[str] = None):
+    """The objective over the configurations ``ftforce.optimize`` searched, given and chosen marked.
+
+    ``document`` is ``ftforce.optimize``'s document (or ``json.load`` of ``ftforce optimize
+    --format json``). For a redundant arm each configuration evaluated (``search.points``) is a
+    dot at the value of the search's parameter joint (``search.parameter_joint``, numbered from
+    1, in the document's angle unit), refinements as smaller dots; the given configuration is a
+    star, the chosen one a ring. For a 6-joint arm (no parameter joint) the x axis is the branch
+    number (``branches``). The objective is a norm in N, N m or a weighted norm, as the task's
+    components and weights say; infinite values (no answer) are left out. Returns ``ax``.
+    """
+    function = "self_motion"
+    _check_ax(ax, function)
+    _check_title(title, function)
+    if not isinstance(document, Mapping) or not all(k in document for k in ("given", "chosen", "search", "faults")):
+        raise TypeError(f"{function}: document: expected the document of ftforce.optimize (a dict with given, chosen, "
+                        f"search and faults), got {_shown(document)}")
+    search = document["search"]
+    faults = document["faults"]
+    meta = {"components": faults.get("components"), "weights": faults.get("weights")}
+    unit = _norm_unit(meta)
+    objective = str(document.get("objective", "worst_final_jump"))
+    words = _OBJECTIVE_WORDS.get(objective, objective.replace("_", " "))
+    strategy = _words(str(document.get("strategy", "optimal")))
+    angle = "deg" if document.get("angle_unit") == "deg" else "rad"
+    if ax is None:
+        ax = _new_axes((6.4, 4.2))
+    joint = search.get("parameter_joint")
+
+    def value(entry):
+        v = entry.get("objective")
+        return np.nan if v is None else float(v)
+
+    if joint is not None:
+        index = int(joint) - 1
+        kind = (faults.get("joint_types") or ["revolute"] * (index + 1))
+        prismatic = index < len(kind) and kind[index] == "prismatic"
+        points = search.get("points") or []
+        for refined, size, label in ((False, 18, "sampled"), (True, 8, "refined")):
+            xs = [p["q"][index] for p in points if bool(p.get("refined")) == refined]
+            ys = [value(p) for p in points if bool(p.get("refined")) == refined]
+            if xs:
+                ax.scatter(xs, ys, s=size, color=PALETTE[4] if not refined else PALETTE[0], alpha=0.8, label=label,
+                           zorder=2)
+        gx, cx = document["given"]["q"][index], document["chosen"]["q"][index]
+        ax.set_xlabel(f"joint {int(joint)} ({'m' if prismatic else angle}), the self-motion's parameter")
+    else:
+        branches = document.get("branches") or []
+        xs = list(range(1, len(branches) + 1))
+        ax.bar(xs, [value(b) for b in branches], color=PALETTE[4], width=0.6, label="branches", zorder=2)
+        ax.set_xticks(xs)
+        given_q = np.asarray(document["given"]["q"], dtype=float)
+        gx = next((k + 1 for k, b in enumerate(branches)
+                   if np.allclose(np.asarray(b.get("q"), dtype=float), given_q, rtol=0, atol=1e-6)), None)
+        cx = int(document["chosen"].get("branch", 1))
+        ax.set_xlabel("IK branch (numbered by joint values)")
+    if gx is not None:
+        ax.scatter([gx], [value(document["given"])], marker="*", s=220, color=PALETTE[5], edgecolors="black",
+                   linewidths=0.6, label="given", zorder=4)
+    else:
+        ax.axhline(value(document["given"]), color=PALETTE[5], linestyle="--", label="given", zorder=1)
+    ax.scatter([cx], [value(document["chosen"])], marker="o", s=140, facecolors="none", edgecolors=PALETTE[3],
+               linewidths=2.0, label="chosen", zorder=5)
+    ax.set_ylabel(_with_unit(f"{words} over the fault sets", unit, "norm"))
+    ax.set_ylim(bottom=0)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # beside the axes: no bar hidden
+    ax.set_title(title if title is not None else f"{words.capitalize()} by {strategy}, {faults.get('robot', '')}")
+    return ax

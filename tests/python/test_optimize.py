@@ -79,3 +79,43 @@ def test_an_unreachable_pose_is_the_scenarios_error(tmp_path):
     path.write_text(PANDA.replace("q: [0, -30, 0, -130, 0, 110, 45]", "pose: {position: [3, 0, 0.5]}"))
     with pytest.raises(ftforce.ScenarioError, match="beyond the arm's reach"):
         ftforce.optimize(path)
+
+
+def test_self_motion_draws_the_points_and_marks_the_given_and_the_chosen(panda):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import ftforce.plot as plot
+
+    doc, _ = ftforce.optimize(panda, strategy="robot_first")
+    ax = plot.self_motion(doc)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"sampled", "given", "chosen"} <= set(labels)
+    assert ax.get_xlabel() == "joint 1 (deg), the self-motion's parameter"
+    assert "weighted norm" in ax.get_ylabel() and "worst final jump" in ax.get_ylabel()
+    # Every point is drawn at its parameter joint's value and objective.
+    drawn = np.concatenate([c.get_offsets() for c in ax.collections if c.get_label() in ("sampled", "refined")])
+    assert len(drawn) == len(doc["search"]["points"])
+    chosen = [c for c in ax.collections if c.get_label() == "chosen"][0].get_offsets()[0]
+    assert chosen[0] == pytest.approx(doc["chosen"]["q"][0]) and chosen[1] == pytest.approx(doc["chosen"]["objective"])
+    given = [c for c in ax.collections if c.get_label() == "given"][0].get_offsets()[0]
+    assert given[1] == pytest.approx(doc["given"]["objective"])
+    with pytest.raises(TypeError, match="self_motion: document"):
+        plot.self_motion({"faults": {}})
+
+
+def test_self_motion_of_a_six_joint_arm_is_its_branches(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import ftforce.plot as plot
+    from conftest import SCENARIOS
+
+    doc, _ = ftforce.optimize(SCENARIOS / "ur5e_push_line.yaml", objective="worst_jump_at_fault")
+    ax = plot.self_motion(doc)
+    assert ax.get_xlabel().startswith("IK branch")
+    bars = [p.get_height() for p in ax.patches]
+    assert bars == pytest.approx([b["objective"] for b in doc["branches"]])
+    given = [c for c in ax.collections if c.get_label() == "given"][0].get_offsets()[0]
+    assert given[1] == pytest.approx(doc["given"]["objective"])
+    assert ax.get_ylabel() == "worst jump at the fault over the fault sets (N)"
