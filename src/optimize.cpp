@@ -278,6 +278,10 @@ Outcome search(const Scenario& scenario, const Options& options) {
   IkSolver sampler(chain, ik_options);
   ik_options.max_attempts = 1;  // refinement: only the seeded attempt, so it stays on its branch
   IkSolver refiner(chain, ik_options);
+  // Restarts from random points: an attempt that has not converged in 30 iterations rarely
+  // does (damped steps from far away), and the next point is cheaper than more iterations.
+  ik_options.max_iterations = 30;
+  IkSolver explorer(chain, ik_options);
 
   // A 6-joint arm's branches come with 2 pi copies (joints of +-360 deg): room for them.
   std::vector<IkResult> found(static_cast<std::size_t>(redundant ? options.branches : 8 * options.branches));
@@ -300,6 +304,9 @@ Outcome search(const Scenario& scenario, const Options& options) {
     out.samples.front().parameter = joints.front();
     std::vector<double> steps(static_cast<std::size_t>(n), 0.0), los(static_cast<std::size_t>(n)), his(static_cast<std::size_t>(n));
     IkResult r;
+    std::vector<double> range_lo, range_hi;
+    analysis::sample_ranges(chain, range_lo, range_hi);
+    std::size_t stream = 0;
     for (int p : joints) {
       FaultSet held = out.held;
       held.add(p);
@@ -327,7 +334,16 @@ Outcome search(const Scenario& scenario, const Options& options) {
         }
         JointVector seed = given;
         seed[p] = value;
-        for (const JointVector& q : distinct_answers(seed, held)) keep(q);
+        if (refiner.solve(out.target, seed, held, r) == IkStatus::Ok) keep(r.q);
+        // Restarts, each from its own point of the seeded stream (every grid value its own
+        // points: a branch one value misses, another may meet and the continuation follow).
+        for (int k = 0; k < options.attempts; ++k) {
+          seed = analysis::sample_pose(range_lo, range_hi, options.seed, stream++);
+          for (int i = 0; i < n; ++i) {
+            if (held.contains(i)) seed[i] = i == p ? value : given[i];
+          }
+          if (explorer.solve(out.target, seed, held, r) == IkStatus::Ok) keep(r.q);
+        }
         previous = here;
       }
     }

@@ -67,12 +67,13 @@ std::string push_scenario(const Eigen::VectorXd& q) {
 struct Worst {
   double final_jump = 0.0;
   double at_fault = 0.0;
+  Eigen::VectorXd final_q, at_fault_q;  // where the scan found them (for a failure's message)
 };
 Worst worst_of(const Scenario& s, const Eigen::VectorXd& q, Strategy strategy) {
   Solver solver(s.chain, s.task, s.options);
   Cooperation state = s.state;
   state.q = q;
-  if (solver.set_state(state) < Status::Ok) return {kInf, kInf};
+  if (solver.set_state(state) < Status::Ok) return {kInf, kInf, {}, {}};
   Worst worst;
   Result r;
   for (const FaultSet& f : s.faults) {
@@ -97,15 +98,15 @@ Worst dense_scan(const Scenario& s, const Transform& target, int joint, int grid
   IkSolver ik(s.chain, o);
   const Joint& j = s.chain.joint(joint);
   std::vector<IkResult> found(16);
-  Worst best{kInf, kInf};
+  Worst best{kInf, kInf, {}, {}};
   for (int g = 0; g < grid; ++g) {
     Eigen::VectorXd seed = s.state.q;
     seed[joint] = j.q_min + (j.q_max - j.q_min) * g / (grid - 1);
     const int k = ik.solve_distinct(target, seed, FaultSet{joint}, found, 1e-3);
     for (int i = 0; i < k; ++i) {
       const Worst w = worst_of(s, found[static_cast<std::size_t>(i)].q, strategy);
-      best.final_jump = std::min(best.final_jump, w.final_jump);
-      best.at_fault = std::min(best.at_fault, w.at_fault);
+      if (w.final_jump < best.final_jump) best.final_jump = w.final_jump, best.final_q = found[static_cast<std::size_t>(i)].q;
+      if (w.at_fault < best.at_fault) best.at_fault = w.at_fault, best.at_fault_q = found[static_cast<std::size_t>(i)].q;
     }
   }
   return best;
@@ -160,7 +161,13 @@ TEST(Optimize, NeverWorseThanADenseScanOfTheSelfMotionOnRandomPandaAndIiwaPoses)
       const int scan_joint = o.parameter_joint == 0 ? 2 : 0;
       const Worst scan = dense_scan(s, o.target, scan_joint, 400, Strategy::RobotFirst);
       expect_not_worse(o.chosen.measures.worst_final_jump, scan.final_jump);
+      if (o.chosen.measures.worst_final_jump > scan.final_jump * (1 + 1e-3) + 1e-9) {
+        ADD_FAILURE() << "the scan's best final jump at " << list(scan.final_q);
+      }
       expect_not_worse(at_fault.chosen.measures.worst_jump_at_fault, scan.at_fault);
+      if (at_fault.chosen.measures.worst_jump_at_fault > scan.at_fault * (1 + 1e-3) + 1e-9) {
+        ADD_FAILURE() << "the scan's best jump at the fault at " << list(scan.at_fault_q);
+      }
       for (const optimize::Outcome* x : {&o, &at_fault}) {
         const double given = x->given.measures.value(x->objective);
         EXPECT_LE(x->chosen.measures.value(x->objective), given + 1e-9 * (1 + given));

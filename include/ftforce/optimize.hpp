@@ -7,17 +7,17 @@
 // throw std::invalid_argument / ScenarioError.
 //
 // The method (src/optimize.cpp). Sampling: for an arm with r = free joints - equations > 0
-// (a redundant arm), a free joint, the parameter joint (the two that move most along the
-// self-motion at the given q, in turn), is held on a grid over its range and the others solved by IK
-// from the given q and seeded restarts (IkSolver::solve_distinct: several branches per grid
-// value); for r <= 0 (a 6-joint arm at a full pose) the distinct IK answers are the branches.
-// Each grid value also continues the answers of the previous one (one IK attempt from each),
-// so a branch is followed along the grid; a second parameter joint gets its own grid.
-// Each sample is evaluated by the Solver (every fault set by the strategy). Refinement: the
-// best few distinct samples are refined by golden-section search over the parameter joint's
-// value within one grid step either side, re-solving IK from the sample at each value (one
-// attempt: it stays on the sample's branch). Every step is a fixed sequence (attempt counts,
-// no clock), so the answer is the same on every machine and every run.
+// (a redundant arm), each of the two free joints that move most along the self-motion at the
+// given q (the parameter joints) is held in turn on a grid over its range, and the other
+// joints are solved by IK at each grid value: continuing every answer of the previous value
+// (one attempt from each, so a branch is followed along the grid), from the given q, and from
+// restarts at points of a seeded random stream (each grid value its own points). For r <= 0
+// (a 6-joint arm at a full pose) the distinct IK answers are the branches. Each sample is
+// evaluated by the Solver (every fault set by the strategy, a cold start). Refinement: the
+// best few distinct samples are refined by golden-section search over their parameter joint
+// within one grid step either side, re-solving IK from the sample at each value (one attempt:
+// it stays on the sample's branch). Every step is a fixed sequence (attempt counts, no
+// clock), so the answer is the same on every machine and every run.
 #pragma once
 
 #include "ftforce/ik.hpp"
@@ -72,8 +72,10 @@ struct Options {
   int grid = 48;
   /// At most this many distinct IK answers per grid value (or branches of a 6-joint arm); >= 1.
   int branches = 8;
-  /// IK attempts per grid value (the seeded one and restarts); 6-joint arms get 8 times as many.
-  int attempts = 12;
+  /// IK restarts per grid value, each one attempt from its own point of a seeded stream (beside
+  /// the continuation and the attempt from the given q); a 6-joint arm's branches get 8 times
+  /// as many attempts.
+  int attempts = 6;
   /// The best distinct samples refined; >= 0.
   int refine = 4;
   /// Golden-section steps per refined sample; >= 0.
