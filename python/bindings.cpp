@@ -948,23 +948,28 @@ py::object optional_vector(const TaskVector& v) { return v.size() ? py::object(t
 
 // ---- fault tables and sweeps -------------------------------------------------------------
 
+// `up_to=K` of fault_table and optimize_scenario: every set of 1..K locked task joints
+// instead of the scenario's faults (None: the scenario's own), with the CLI's messages.
+void set_faults_up_to(Scenario& copy, const py::object& up_to) {
+  if (up_to.is_none()) return;
+  int k = 0;
+  try {
+    if (py::isinstance<py::bool_>(up_to) || py::isinstance<py::float_>(up_to)) throw py::cast_error();
+    k = py::cast<int>(up_to);
+  } catch (py::cast_error&) {
+    value_error("up_to: expected None or a whole number");
+  }
+  try {
+    copy.faults = fault_sets_up_to(copy.task.joints, k);
+  } catch (const std::invalid_argument& e) {
+    value_error(std::string("--up-to: ") + e.what());  // the CLI's message
+  }
+}
+
 // `ftforce faults --format json`: the scenario's run, ranked worst first with its summary.
 py::object fault_table(const Scenario& scenario, py::object up_to, bool strict) {
   Scenario copy = scenario;
-  if (!up_to.is_none()) {
-    int k = 0;
-    try {
-      if (py::isinstance<py::bool_>(up_to) || py::isinstance<py::float_>(up_to)) throw py::cast_error();
-      k = py::cast<int>(up_to);
-    } catch (py::cast_error&) {
-      value_error("up_to: expected None or a whole number");
-    }
-    try {
-      copy.faults = fault_sets_up_to(copy.task.joints, k);
-    } catch (const std::invalid_argument& e) {
-      value_error(std::string("--up-to: ") + e.what());  // the CLI's message
-    }
-  }
+  set_faults_up_to(copy, up_to);
   std::string text;
   {
     py::gil_scoped_release release;
@@ -981,20 +986,7 @@ py::object fault_table(const Scenario& scenario, py::object up_to, bool strict) 
 py::tuple optimize_scenario(const Scenario& scenario, const std::string& objective, const std::string& strategy,
                             py::object up_to) {
   Scenario copy = scenario;
-  if (!up_to.is_none()) {
-    int k = 0;
-    try {
-      if (py::isinstance<py::bool_>(up_to) || py::isinstance<py::float_>(up_to)) throw py::cast_error();
-      k = py::cast<int>(up_to);
-    } catch (py::cast_error&) {
-      value_error("up_to: expected None or a whole number");
-    }
-    try {
-      copy.faults = fault_sets_up_to(copy.task.joints, k);
-    } catch (const std::invalid_argument& e) {
-      value_error(std::string("--up-to: ") + e.what());  // the CLI's message
-    }
-  }
+  set_faults_up_to(copy, up_to);
   optimize::Options options;
   try {
     options.objective = optimize::parse_objective(objective);

@@ -44,19 +44,9 @@ void register_faults(CLI::App& app, CommandRunner& run) {
   sub->add_flag("--strict", options->strict,
                 "A manipulator.force the arm cannot make at this pose is an error (as on_unreachable: error)");
   run.add(sub, [options, sub] {
-    const bool up_to = sub->count("--up-to") > 0;
-    // A whole number here; its range (the task's joints) is the library's check below.
-    const long long value =
-        up_to ? parse_whole_number(options->up_to, "--up-to", 1, std::numeric_limits<long long>::max()) : 0;
-    const int k = static_cast<int>(std::min<long long>(value, INT_MAX));
+    const int up_to = up_to_option(*sub, options->up_to);
     Scenario scenario = load_scenario_file(options->scenario);
-    if (up_to) {
-      try {
-        scenario.faults = fault_sets_up_to(scenario.task.joints, k);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--up-to: ") + e.what());
-      }
-    }
+    if (up_to > 0) set_faults_up_to(scenario, up_to);
     report::Report result = run_scenario(scenario, options->strict);
     analysis::rank_faults(result);
     std::string text;

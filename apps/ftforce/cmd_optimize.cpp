@@ -53,18 +53,9 @@ void register_optimize(CLI::App& app, CommandRunner& run) {
   add_format_option(*sub, options->format, {"table", "json", "csv"});
   add_output_option(*sub, options->output);
   run.add(sub, [options, sub] {
-    const bool up_to = sub->count("--up-to") > 0;
-    const long long value =
-        up_to ? parse_whole_number(options->up_to, "--up-to", 1, std::numeric_limits<long long>::max()) : 0;
-    const int k = static_cast<int>(std::min<long long>(value, INT_MAX));
+    const int up_to = up_to_option(*sub, options->up_to);
     Scenario scenario = load_scenario_file(options->scenario);
-    if (up_to) {
-      try {
-        scenario.faults = fault_sets_up_to(scenario.task.joints, k);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--up-to: ") + e.what());
-      }
-    }
+    if (up_to > 0) set_faults_up_to(scenario, up_to);
     optimize::Options search;
     search.objective = optimize::parse_objective(options->objective);
     search.strategy = *strategy_from_string(options->strategy.c_str());
