@@ -141,10 +141,16 @@ TEST(Optimize, NeverWorseThanADenseScanOfTheSelfMotionOnRandomPandaAndIiwaPoses)
   SCOPED_TRACE(test::describe_seed(8));
   test::Rng rng = test::make_rng("optimize.self_motion");
   int nonzero = 0;
+  // Beside the random poses, panda_optimize.yaml's configuration, whose self-motion keeps a
+  // final jump of about 20 (docs/analysis.md): at the sanitizer run's scale (one random pose
+  // per robot) the final-jump comparison would otherwise rest on chance poses.
+  const Eigen::VectorXd example = (Eigen::VectorXd(7) << 0, -30, 0, -130, 0, 110, 45).finished() * (std::numbers::pi / 180.0);
   for (const std::string robot : {"panda", "iiwa14"}) {
-    for (int c = 0; c < test::cases(8); ++c) {
+    const int count = test::cases(8) + (robot == "panda" ? 1 : 0);
+    for (int c = 0; c < count; ++c) {
       const Chain chain = load_scenario_string(wrench_scenario(robot, Eigen::VectorXd::Zero(7)), "c.yaml", ".").chain;
-      const Eigen::VectorXd q = test::random_pose(chain, rng);
+      const bool fixed = robot == "panda" && c == count - 1;
+      const Eigen::VectorXd q = fixed ? example : test::random_pose(chain, rng);
       const Scenario s = load_scenario_string(wrench_scenario(robot, q), "random.yaml", ".");
       SCOPED_TRACE(robot + " q = " + list(q));
       // robot_first: its answers over the torque limits count as no recovery, so jumps remain.
