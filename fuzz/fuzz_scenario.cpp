@@ -253,8 +253,15 @@ void run_solver(const ftforce::Scenario& s, bool bounded_magnitudes) {
                    "infeasible_before_fault only for optimal with a pre-fault torque violation");
         continue;
       }
-      FUZZ_CHECK(st == Status::Ok || st == Status::Degraded || st == Status::IterationLimit);
+      FUZZ_CHECK(st == Status::Ok || st == Status::Degraded || st == Status::IterationLimit ||
+                 st == Status::OverTorqueLimit);
       FUZZ_CHECK(st != Status::IterationLimit || strategy == Strategy::Optimal);
+      // Honest statuses: over_torque_limit exactly when a healthy joint's motor torque leaves
+      // its limit (never ok then), and never for the optimum, which keeps every limit.
+      const Result& r = results[static_cast<std::size_t>(k)];
+      FUZZ_CHECK((st == Status::OverTorqueLimit) == ((r.torque_violation & ~r.locked) != 0),
+                 "over_torque_limit exactly when a healthy joint's torque leaves its limit");
+      FUZZ_CHECK(st != Status::OverTorqueLimit || strategy != Strategy::Optimal);
       check_result(*solver, s, fault, strategy, results[static_cast<std::size_t>(k)]);
     }
     // The optimum is no worse than a paper strategy whose answer is feasible for it (human
